@@ -87,10 +87,7 @@ class VehicleEnv(gym.Env):
         return self._obs(), {}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float64).reshape(self.action_space.shape)
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a}")
-        a = np.clip(a, -1.0, 1.0)
+        a = self.checked_action(action)
         self.apply_action(a)
         info: dict = {}
         try:
@@ -107,11 +104,18 @@ class VehicleEnv(gym.Env):
             info["metrics"] = self.episode_metrics()
         return self._obs(), reward, terminated, truncated, info
 
+    def checked_action(self, action) -> np.ndarray:
+        """The action as float64, clipped to [-1, 1]; ValueError when not finite."""
+        a = np.array(action, dtype=np.float64).reshape(self.action_space.shape)
+        if not math.isfinite(a.sum()) and not np.isfinite(a).all():   # the sum: the cheap test first
+            raise ValueError(f"action must be finite, got {a}")
+        return np.clip(a, -1.0, 1.0, out=a)
+
     def _obs(self) -> np.ndarray:
         obs = self._vs[self._obs_index]
         if self.task_obs_names:
             obs = np.concatenate((obs, self.task_obs()))
-        return obs if np.isfinite(obs).all() else np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
+        return obs if math.isfinite(obs.sum()) or np.isfinite(obs).all() else np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
 
     def course(self):
         """Polylines (lists of (x, y, z)) of the task's course, drawn in recordings."""

@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from ..scenarios import Braking, Bump, Fishhook, FourPost, RoadDrive, RandomRoad, SineSteer, SineWithDwell, SteadyStateCircle, StepSteer
+from ..sim import kernel as K
 from ..spec import VehicleSpec, get_vehicle, override
 from gymnasium import spaces
 
@@ -145,19 +146,16 @@ class ActiveSuspensionEnv(ScenarioEnv):
         self.sim.set_controls(throttle=throttle, brake=brake,
                               suspension_force=np.asarray(action, dtype=float) * self.max_force)
 
-    def _wheel(self, col):
-        return self.sim.wout[:, col]
-
     def task_obs(self):
-        from ..sim import kernel as K
-        return [self.v("vz"), self.v("roll_rate"), self.v("pitch_rate"), *self._wheel(K.W_TRAVEL),
-                *self._wheel(K.W_TRAVEL_RATE)]
+        w = self.sim.wout
+        return np.concatenate(([self.v("vz"), self.v("roll_rate"), self.v("pitch_rate")], w[:, K.W_TRAVEL],
+                               w[:, K.W_TRAVEL_RATE]))
 
     def reward(self, action):
-        from ..sim import kernel as K
-        load = ((self._wheel(K.W_FZ) - self._fz_static) / self._fz_static) ** 2
-        over = np.maximum(0.0, np.abs(self._wheel(K.W_TRAVEL)) - self.travel_limit) ** 2 / 1e-4
-        return -(self.v("az") ** 2 + self.w_load * load.sum() + self.w_travel * over.sum()) * self.dt
+        w = self.sim.wout
+        load = w[:, K.W_FZ] / self._fz_static - 1.0
+        over = np.maximum(np.abs(w[:, K.W_TRAVEL]) - self.travel_limit, 0.0)
+        return -(self.v("az") ** 2 + self.w_load * (load @ load) + self.w_travel * (over @ over) / 1e-4) * self.dt
 
     def reset(self, *, seed=None, options=None):
         self._driver.pid.reset()
@@ -224,10 +222,7 @@ class FourPostEnv(ScenarioEnv):
 
     def step(self, action):
         dt = self.sim.model.opt.timestep
-        a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a}")
-        self.apply_action(a)
+        self.apply_action(self.checked_action(action))
         for _ in range(self.steps_per_action):        # the posts move every physics step
             self._posts[self._offsets] = 1e-9 + self.scenario.post_height(self.sim.time + dt) * self._phase
             self.sim.step(1)

@@ -146,7 +146,7 @@ class Simulator:
         self._rack_id = m.actuator("steer").id if self.kind == "full" else None
         self._rack_qadr = m.jnt_qposadr[m.joint("rack").id] if self.kind == "full" else -1
         self.vehicle_state_names = VEHICLE_CHANNELS + tuple(f"{n}_{c}" for c in self.corners for n, _ in WHEEL_CHANNELS)
-        self._susp_act = np.array([m.actuator(f"susp_{c}").id for c in self.corners])
+        self._susp_act = _as_slice([m.actuator(f"susp_{c}").id for c in self.corners])
 
     def _contact_params(self) -> tuple:
         c = self.spec.tire.contact
@@ -259,17 +259,23 @@ class Simulator:
             self.ctl[K.CTL_WRENCH:K.CTL_WRENCH + 6] = _vec("chassis_wrench", chassis_wrench, 6)
         if suspension_force is not None:
             self.data.ctrl[self._susp_act] = _vec("suspension_force", suspension_force, len(self.corners))
-        if brake is not None or brake_torque is not None:
+        if brake_torque is not None:
             pedal = 0.0 if brake is None else min(max(_finite("brake", brake), 0.0), 1.0)
-            extra = np.zeros(len(self.corners)) if brake_torque is None else _vec("brake_torque", brake_torque, len(self.corners))
+            extra = _vec("brake_torque", brake_torque, len(self.corners))
             if np.any(extra < 0):
                 raise ValueError("brake_torque must be non-negative")
             self.set_brakes(pedal * self._brake_max + extra)
+        elif brake is not None:
+            pedal = min(max(_finite("brake", brake), 0.0), 1.0)
+            if pedal != self._pedal:              # a pedal alone: only a change touches the model
+                self.set_brakes(pedal * self._brake_max)
+                self._pedal = pedal
 
     def set_brakes(self, torque: np.ndarray):
         """Brake torque per wheel [N m]: Coulomb friction on the spin joints (holds at standstill)."""
         self.model.dof_frictionloss[self._spin_dofs] = torque
         self.ctl[K.CTL_BRAKE:K.CTL_BRAKE + len(self.corners)] = torque
+        self._pedal = None
 
     # -------------------------------------------------------------------- step
     @property
@@ -442,11 +448,17 @@ def _finite(name, v) -> float:
     return v
 
 
+def _as_slice(ids):
+    """Consecutive ids as a slice (cheaper indexing than an index array)."""
+    ids = np.asarray(ids)
+    return slice(int(ids[0]), int(ids[-1]) + 1) if np.all(np.diff(ids) == 1) else ids
+
+
 def _vec(name, v, n) -> np.ndarray:
     a = np.asarray(v, dtype=float).ravel()
     if a.shape != (n,):
         raise ValueError(f"{name} needs {n} values, got {a.size}")
-    if not np.all(np.isfinite(a)):
+    if not math.isfinite(a.sum()) and not np.isfinite(a).all():   # the sum: the cheap test first
         raise ValueError(f"{name} must be finite")
     return a
 
