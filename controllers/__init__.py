@@ -1,8 +1,10 @@
 """Drivers and chassis controllers (policies: action = controller(observation))."""
+from . import steering
 from .abs import SlipControlABS
+from .compensator import LeadLag
 from .esc import YawRateESC
 from .estimation import SideslipEstimator
-from .path import StanleyController
+from .path import Path, PreviewDriver, PurePursuit, StanleyController
 from .pid import PID
 from .speed import SpeedController
 from .statespace import (ExtendedKalmanFilter, KalmanFilter, StateSpace, is_controllable, is_observable, lqr,
@@ -12,4 +14,4 @@ from .tcs import TractionControl
 
 __all__ = ["PID", "SideslipEstimator", "SlipControlABS", "Skyhook", "SpeedController", "StanleyController", "TractionControl", "YawRateESC", "StateSpace",
            "is_controllable", "is_observable", "place_poles", "lqr", "with_integral_action", "observer_gain",
-           "KalmanFilter", "ExtendedKalmanFilter"]
+           "KalmanFilter", "ExtendedKalmanFilter", "Path", "PurePursuit", "PreviewDriver", "LeadLag", "steering"]

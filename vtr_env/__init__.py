@@ -15,7 +15,8 @@ _ensure_consistent_cache()
 
 
 ENVIRONMENTS = {f"vtr/{name}-v0": f"vtr_env.envs.tasks:{name}Env" for name in
-                ("StepSteer", "SineSteer", "SteadyStateCircle", "SineWithDwell", "Fishhook", "Bump",
+                ("StepSteer", "SineSteer", "SteadyStateCircle", "DoubleLaneChange", "SevereLaneChange",
+                 "SineWithDwell", "Fishhook", "JTurn", "Bump",
                  "RandomRoad", "RoadDrive", "FourPost", "PathFollowing", "ESC", "ActiveSuspension",
                  "SplitMuBraking")}
 

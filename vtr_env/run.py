@@ -77,7 +77,7 @@ def run_scenario(scenario: str, vehicle: str = "sedan", out: str | Path = "resul
         jobs = [pool.submit(write_recording, result.recording, out / "channels.parquet")] if channels else []
         if rrd:
             jobs.append(pool.submit(write_rrd, result.recording, out / "run.rrd", recording_id=recording_id,
-                                    extra_scalars=result.metrics, road=sim.road))
+                                    extra_scalars=result.metrics, road=sim.road, course=sc.course_lines(spec)))
         for job in jobs:
             job.result()
     t_logs = time.perf_counter()

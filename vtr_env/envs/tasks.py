@@ -5,7 +5,9 @@ import math
 
 import numpy as np
 
-from ..scenarios import Braking, Bump, Fishhook, FourPost, RoadDrive, RandomRoad, SineSteer, SineWithDwell, SteadyStateCircle, StepSteer
+from ..scenarios import (Braking, Bump, DoubleLaneChange, Fishhook, FourPost, JTurn, RandomRoad, RoadDrive,
+                         SevereLaneChange, SineSteer, SineWithDwell, SteadyStateCircle, StepSteer)
+from ..scenarios.lane_change import OFF_COURSE, body_extent
 from ..sim import kernel as K
 from ..spec import VehicleSpec, get_vehicle, override
 from gymnasium import spaces
@@ -79,6 +81,11 @@ class SineWithDwellEnv(ScenarioEnv):
 class FishhookEnv(ScenarioEnv):
     """NHTSA fishhook (see vtr_env.scenarios.Fishhook)."""
     scenario_cls = Fishhook
+
+
+class JTurnEnv(ScenarioEnv):
+    """NHTSA J-turn (see vtr_env.scenarios.JTurn)."""
+    scenario_cls = JTurn
 
 
 class ESCEnv(ScenarioEnv):
@@ -242,6 +249,82 @@ class RandomRoadEnv(ScenarioEnv):
     scenario_cls = RandomRoad
 
 
+class LaneChangeEnv(ScenarioEnv):
+    """A cone course (ISO 3888-1 or -2, see vtr_env.scenarios.lane_change) driven by the agent
+    (steering, throttle, brake) from the procedure's entry speed. Extra observations: lateral
+    error [m] and heading error [rad] to the reference path (the smoothest path the cones allow,
+    left positive), its curvature 10 m ahead [1/m], speed error to the entry speed [m/s] and the
+    distance to the course entry [m] (negative once inside). Reward per step:
+    -(e_y^2 + 0.05 a_steer^2) dt, and -10 for hitting a cone or leaving a lane. Terminated when a
+    cone is hit or the body leaves a lane section (the run is invalid by the standard), off course (|e_y| > OFF_COURSE), on rollover, or
+    5 m past the end of the course (completed); ``info["metrics"]`` then has the procedure's
+    metrics. ``driver_action()`` is the procedure's own preview driver (a policy on the state)."""
+
+    task_obs_names = ("lateral_error", "heading_error", "curvature_ahead", "speed_error", "distance_to_course")
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        spec = self.sim.spec
+        self.path = self.scenario.path(spec, self.sim.tire)
+        self._course = course = self.scenario.placed_course(spec)
+        self._cones = course.cones()
+        self._start, self._end = course.sections[0][0], course.end
+        self._body = body_extent(spec)
+        self.max_time = kwargs.get("max_time") or (self._end + 10.0) / self.scenario.speed + 5.0
+
+    def task_reset(self, rng):
+        self._s = self._errors_at = None
+        self._hit = np.zeros(len(self._cones), dtype=bool)
+        self._new_hits, self._outside = 0, False
+        self._steer, self._speed = self.scenario.driver(self.sim)
+
+    def errors(self):
+        if self._errors_at != self.sim.time:   # once per step
+            self._s, e_y, e_psi, _ = self.path.frenet(self.v("x"), self.v("y"), self.v("yaw"), self._s)
+            self._errors = (e_y, e_psi)
+            self._errors_at = self.sim.time
+            hit, outside = self._course.check(self._body, self.v("x"), self.v("y"), self.v("yaw"), self._cones)
+            self._new_hits = int((hit & ~self._hit).sum())
+            self._hit |= hit
+            self._outside |= outside
+        return self._errors
+
+    def task_obs(self):
+        e_y, e_psi = self.errors()
+        curvature = self.path.point(self._s + 10.0)[3]
+        return [e_y, e_psi, curvature, self.v("vx") - self.scenario.speed, self._start - self.v("x")]
+
+    def reward(self, action):
+        e_y, _ = self.errors()
+        return -(e_y ** 2 + 0.05 * float(action[0]) ** 2) * self.dt - 10.0 * (self._new_hits > 0 or self._outside)
+
+    def done(self):
+        e_y, _ = self.errors()
+        return (self._hit.any() or self._outside or abs(e_y) > OFF_COURSE or self.v("x") > self._end + 5.0) or super().done()
+
+    def driver_action(self) -> np.ndarray:
+        """The procedure's driver (preview steering, speed held up to the course and, for
+        ISO 3888-1, through it) as an action for the present state."""
+        delta, _, vx = self._steer(self.sim)
+        throttle, brake = self._speed(vx, self.dt) if (self.v("x") < self._start or self.scenario.hold_speed) \
+            else (0.0, 0.0)
+        return np.array([delta / self.sim.spec.steering.max_road_wheel_angle, throttle, 2.0 * brake - 1.0],
+                        dtype=np.float32)
+
+    def course(self):
+        return self.scenario.course_lines(self.sim.spec)
+
+
+class DoubleLaneChangeEnv(LaneChangeEnv):
+    """ISO 3888-1 double lane change (see vtr_env.scenarios.DoubleLaneChange and LaneChangeEnv)."""
+    scenario_cls = DoubleLaneChange
+
+
+class SevereLaneChangeEnv(LaneChangeEnv):
+    """ISO 3888-2 obstacle avoidance (see vtr_env.scenarios.SevereLaneChange and LaneChangeEnv)."""
+    scenario_cls = SevereLaneChange
+
+
 class PathFollowingEnv(VehicleEnv):
     """Follow a path at a target speed with steering, throttle and brake.
 
@@ -286,8 +369,11 @@ class PathFollowingEnv(VehicleEnv):
                 d2 += sign * h * 0.5 * (math.pi / L) ** 2 * math.cos(math.pi * s)
         return y, dy, d2
 
+    def task_reset(self, rng):
+        self._errors_at = None
+
     def errors(self):
-        if getattr(self, "_errors_at", None) != self.sim.time:   # once per step
+        if self._errors_at != self.sim.time:   # once per step
             x, y, yaw = self.v("x"), self.v("y"), self.v("yaw")
             py, slope, _ = self._path1(x)
             self._errors = ((y - py) * math.cos(math.atan(slope)), heading_error(yaw, math.atan(slope)))

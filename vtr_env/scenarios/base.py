@@ -65,6 +65,10 @@ class Scenario:
         """Area (x0, x1, y0, y1) [m] of the road shown in the model."""
         return (-20.0, 400.0, -25.0, 25.0)
 
+    def course_lines(self, spec) -> list[np.ndarray] | None:
+        """Polylines (x, y, z) [m] of the procedure's course (cone lines, reference path) for drawing."""
+        return None
+
     def metrics(self, rec: Recording, spec, tire=None) -> dict:
         """Metrics of a logged run (also from a file: ``vtr analyze``); spec/tire of the vehicle."""
         return {}

@@ -1,5 +1,6 @@
 """Handling test procedures (open loop): ISO 7401 sine/swept steer, ISO 4138 steady-state
-circular driving, FMVSS 126 sine with dwell, NHTSA fishhook, straight-line braking."""
+circular driving, FMVSS 126 sine with dwell, NHTSA fishhook and J-turn, straight-line braking.
+The steering inputs are the generators of controllers.steering."""
 from __future__ import annotations
 
 import math
@@ -7,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controllers import SpeedController
+from controllers import SpeedController, steering
 
 from ..analysis.bicycle import bicycle_from_spec
 from ..analysis.handling import roll_gradient, sideslip_gradient, steer_frf_metrics, understeer_gradient
@@ -60,9 +61,12 @@ class OpenLoop(Scenario):
 
 @dataclass
 class SineSteer(OpenLoop):
-    """ISO 7401 swept-sine steer: a steering-wheel sweep from f_start to f_end [Hz] (linear chirp)
-    of the amplitude giving ``lateral_acceleration`` at low frequency; yaw-rate and lateral-
-    acceleration gain and phase vs frequency, resonance, phase lag at 1 Hz, equivalent delay."""
+    """ISO 7401 frequency response: ``input`` 0, a swept-sine steering-wheel input from f_start
+    to f_end [Hz] (linear chirp) of the amplitude giving ``lateral_acceleration`` at low
+    frequency; ``input`` 1, the ISO 7401 random input instead: band-limited Gaussian noise up to
+    f_end of the same rms (amplitude / sqrt 2) over ``sweep_time``, from ``seed``. Yaw-rate and
+    lateral-acceleration gain and phase vs frequency, resonance, phase lag at 1 Hz, equivalent
+    delay."""
 
     name = "sine-steer"
     summary = "ISO 7401 swept sine steer: yaw-rate and lateral-acceleration frequency response"
@@ -71,17 +75,26 @@ class SineSteer(OpenLoop):
     f_start: float = 0.1
     f_end: float = 3.0
     sweep_time: float = 30.0
+    input: float = 0.0
+    seed: float = 1.0
+
+    def __post_init__(self):
+        if int(self.input) not in (0, 1):
+            raise ValueError("sine-steer: input must be 0 (swept sine) or 1 (random)")
 
     def prepare(self, sim):
         self._amp = _steer_for_ay(sim, self.speed, self.lateral_acceleration)
+        if int(self.input) == 0:
+            self._input = steering.SweptSine(self._amp, self.f_start, self.f_end, self.sweep_time)
+        else:
+            self._input = steering.RandomSteer(self._amp / math.sqrt(2.0), self.f_end, self.sweep_time, int(self.seed))
 
     @property
     def duration(self):
         return self.sweep_time
 
     def steer(self, t):
-        k = (self.f_end - self.f_start) / self.sweep_time
-        return self._amp * math.sin(2 * math.pi * (self.f_start * t + 0.5 * k * t * t))
+        return self._input(t)
 
     def metrics(self, rec, spec, tire=None):
         m = self._manoeuvre(rec)
@@ -118,11 +131,11 @@ class SteadyStateCircle(OpenLoop):
         sim.reset(speed=self.speed)
         driver = SpeedController(self.speed, kp=0.6, ki=0.3)
         t0 = sim.time + self.settle_time
+        ramp = steering.RampSteer(self.steer_rate, self.max_steering_wheel_angle)
 
         def control(s, dt):
             throttle, brake = driver(s.forward_speed(), dt)
-            s.set_controls(throttle=throttle, brake=brake,
-                           steering_wheel=min(self.max_steering_wheel_angle, self.steer_rate * max(0.0, s.time - t0)))
+            s.set_controls(throttle=throttle, brake=brake, steering_wheel=ramp(s.time - t0))
         self.drive(sim, self.settle_time + self.duration, control, progress)
 
     def metrics(self, rec, spec, tire=None):
@@ -166,6 +179,7 @@ class SineWithDwell(OpenLoop):
     def prepare(self, sim):
         d03 = self.delta_03g or _steer_for_ay(sim, self.speed, 0.3 * 9.80665)
         self._amp = self.direction * self.scale * d03
+        self._input = steering.SineWithDwell(self._amp, self.frequency, self.dwell)
 
     @property
     def completion(self) -> float:
@@ -177,14 +191,7 @@ class SineWithDwell(OpenLoop):
         return self.completion + self.after
 
     def steer(self, t):
-        p = 1.0 / self.frequency
-        if t <= 0.75 * p:
-            return self._amp * math.sin(2 * math.pi * self.frequency * t)
-        if t <= 0.75 * p + self.dwell:
-            return -self._amp
-        if t <= self.completion:
-            return self._amp * math.sin(2 * math.pi * self.frequency * (t - self.dwell))
-        return 0.0
+        return self._input(t)
 
     def metrics(self, rec, spec, tire=None):
         m = self._manoeuvre(rec)
@@ -220,29 +227,63 @@ class Fishhook(OpenLoop):
 
     def prepare(self, sim):
         self._amp = self.scale * _steer_for_ay(sim, self.speed, 0.3 * 9.80665)
+        self._input = steering.Fishhook(self._amp, self.steer_rate, self.dwell)
 
     @property
     def duration(self):
-        return 3 * abs(self._amp) / self.steer_rate + self.dwell + self.hold if hasattr(self, "_amp") else 5.0
+        return self._input.duration + self.hold if hasattr(self, "_input") else 5.0
 
     def steer(self, t):
-        a, rate = self._amp, self.steer_rate
-        t1 = abs(a) / rate
-        if t <= t1:
-            return math.copysign(rate * t, a)
-        if t <= t1 + self.dwell:
-            return a
-        return a - math.copysign(min(2 * abs(a), rate * (t - t1 - self.dwell)), a)
+        return self._input(t)
 
     def metrics(self, rec, spec, tire=None):
-        sel = rec.time >= self.settle_time
-        fz = rec.wheel("Fz")[sel]
-        static = fz[0]
-        lifted = np.any(fz < 0.01 * static, axis=1)
-        return {"max_roll_angle": float(np.abs(rec["roll"][sel]).max()),
-                "peak_lateral_acceleration": float(np.abs(rec["ay"][sel]).max()),
-                "wheel_lift_time": float(lifted.sum() * rec.meta["timestep"]),
-                "min_wheel_load_ratio": float((fz / static).min())}
+        return _rollover_metrics(rec, self.settle_time)
+
+
+def _rollover_metrics(rec, settle_time):
+    """Rollover-resistance metrics from the start of steer: maximum roll angle, peak lateral
+    acceleration, the time any wheel carries below 1 % of its load at the start of steer
+    (two-wheel lift) and the lowest wheel-load ratio."""
+    sel = rec.time >= settle_time
+    fz = rec.wheel("Fz")[sel]
+    static = fz[0]
+    lifted = np.any(fz < 0.01 * static, axis=1)
+    return {"max_roll_angle": float(np.abs(rec["roll"][sel]).max()),
+            "peak_lateral_acceleration": float(np.abs(rec["ay"][sel]).max()),
+            "wheel_lift_time": float(lifted.sum() * rec.meta["timestep"]),
+            "min_wheel_load_ratio": float((fz / static).min())}
+
+
+@dataclass
+class JTurn(OpenLoop):
+    """NHTSA J-turn (rollover resistance; Forkenbrock et al., DOT HS 809 513, 2002): from
+    ``speed`` (60 km/h here) with the throttle released, a steering ramp at ``steer_rate``
+    (1000 deg/s) to ``scale`` x delta(0.3 g) (8 x), held ``hold`` s. Same metrics as the
+    fishhook: maximum roll angle, peak lateral acceleration, wheel-lift time, lowest
+    wheel-load ratio. ``direction`` +1 turns left."""
+
+    name = "j-turn"
+    summary = "NHTSA J-turn: roll angle and wheel lift"
+    speed: float = 60 / 3.6
+    scale: float = 8.0
+    direction: float = 1.0
+    steer_rate: float = math.radians(1000.0)
+    hold: float = 3.0
+    release_throttle = True
+
+    def prepare(self, sim):
+        self._amp = self.direction * self.scale * _steer_for_ay(sim, self.speed, 0.3 * 9.80665)
+        self._input = steering.JTurn(self._amp, self.steer_rate)
+
+    @property
+    def duration(self):
+        return self._input.duration + self.hold if hasattr(self, "_input") else 4.0
+
+    def steer(self, t):
+        return self._input(t)
+
+    def metrics(self, rec, spec, tire=None):
+        return _rollover_metrics(rec, self.settle_time)
 
 
 @dataclass

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers import steering
+
 from ..analysis.bicycle import bicycle_from_spec
 from ..analysis.handling import step_response
 from .handling import OpenLoop
@@ -46,10 +48,11 @@ class StepSteer(OpenLoop):
 
     def prepare(self, sim):
         self._amp = self.amplitude(sim)
+        self._input = steering.StepSteer(self._amp, self.steer_rate)
 
     def steer(self, t: float) -> float:
         """Steering-wheel angle t [s] after the start of the steer."""
-        return math.copysign(min(abs(self._amp), self.steer_rate * t), self._amp)
+        return self._input(t)
 
     def metrics(self, rec, spec, tire=None):
         t = rec.time

@@ -1,0 +1,66 @@
+"""NHTSA J-turn and the ISO 7401 random-steer input of SineSteer."""
+import math
+
+import numpy as np
+import pytest
+
+from vtr_env.analysis.bicycle import bicycle_from_spec
+from vtr_env.scenarios import SCENARIOS, Fishhook, JTurn, SineSteer
+from vtr_env.sim import Simulator
+
+G = 9.80665
+
+
+def _delta_03g(sim, speed):
+    bike = bicycle_from_spec(sim.spec, sim.tire)
+    return sim.spec.steering.ratio * 0.3 * G / bike.lateral_acceleration_gain(speed)
+
+
+def test_j_turn_input_and_rollover_metrics():
+    assert SCENARIOS["j-turn"] is JTurn
+    sim = Simulator("sedan")
+    res = JTurn().run(sim)
+    rec, m = res.recording, res.metrics
+    assert set(m) >= {"max_roll_angle", "peak_lateral_acceleration", "wheel_lift_time", "min_wheel_load_ratio"}
+    sc = JTurn()
+    amp = 8 * _delta_03g(sim, 60 / 3.6)
+    after = rec.time >= sc.settle_time
+    sw = rec["steering_wheel_angle"][after]
+    assert sw.max() == pytest.approx(amp, rel=2e-3)                 # 8 x delta(0.3 g), held (rack position)
+    ramp = (sw > 0.1 * amp) & (sw < 0.9 * amp)
+    rate = np.polyfit(rec.time[after][ramp], sw[ramp], 1)[0]
+    assert math.degrees(rate) == pytest.approx(1000.0, rel=0.02)    # 1000 deg/s
+    assert np.all(rec["throttle"][after] == 0.0)                     # throttle released
+    assert Fishhook().metrics(rec, sim.spec, sim.tire) == m           # the fishhook's metrics
+    # at 8 x delta(0.3 g) the sedan lifts its inner wheels
+    assert m["wheel_lift_time"] > 0.1 and m["min_wheel_load_ratio"] < 0.01
+
+
+def test_j_turn_mild_and_mirrored():
+    sim = Simulator("sedan")
+    left = JTurn(scale=1.0, hold=2.0).run(sim).metrics
+    right = JTurn(scale=1.0, hold=2.0, direction=-1.0).run(Simulator("sedan")).metrics
+    # delta(0.3 g) from the bicycle model gives about 0.3 g (speed falls, throttle released)
+    assert left["peak_lateral_acceleration"] == pytest.approx(0.3 * G, rel=0.2)
+    assert left["wheel_lift_time"] == 0.0 and 0.3 < left["min_wheel_load_ratio"] < 0.95
+    for k in ("max_roll_angle", "peak_lateral_acceleration", "min_wheel_load_ratio"):
+        assert right[k] == pytest.approx(left[k], rel=0.03)          # the vehicle is symmetric
+    rec = JTurn(scale=1.0, hold=2.0).run(Simulator("sedan")).recording
+    fz = rec.wheel("Fz")[rec.time >= 2.0]
+    assert left["min_wheel_load_ratio"] == pytest.approx(float((fz / fz[0]).min()))
+
+
+def test_random_steer_input_gives_the_yaw_rate_gain():
+    sim = Simulator("sedan")
+    sc = SineSteer(sweep_time=20.0, input=1)
+    res = sc.run(sim)
+    m = res.metrics
+    sel = res.recording.time >= sc.settle_time
+    sw = res.recording["steering_wheel_angle"][sel]
+    amp = sc._amp
+    assert np.sqrt(np.mean(sw ** 2)) == pytest.approx(amp / math.sqrt(2), rel=0.02)   # same rms as the sine
+    # measured: random 0.505, swept sine 0.557, bicycle model 0.517 (1/s per rad)
+    assert m["yaw_rate_steady_gain"] == pytest.approx(m["bicycle_yaw_rate_gain"], rel=0.1)
+    assert np.isfinite(m["yaw_rate_phase_lag_deg"]) and m["yaw_rate_phase_lag_deg"] > 0
+    with pytest.raises(ValueError, match="input"):
+        SineSteer(input=2)

@@ -1,0 +1,113 @@
+"""ISO 3888-1 / -2 cone courses, the smoothest feasible path through them, and the closed-loop runs."""
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import vtr_env  # noqa: F401
+from vtr_env.scenarios.lane_change import (DoubleLaneChange, SevereLaneChange, body_extent, course_path,
+                                           iso3888_1_course, iso3888_2_course, max_entry_speed)
+from vtr_env.sim import Simulator
+from vtr_env.spec import get_vehicle
+
+
+def test_iso3888_1_course_dimensions():
+    w = 1.8
+    c = iso3888_1_course(w)
+    (a0, a1, ar, al), (b0, b1, br, bl), (c0, c1, cr, cl) = c.sections
+    assert (a0, a1, b0, b1, c0, c1) == (0, 15, 45, 70, 95, 125)           # 15 + 30 + 25 + 25 + 15 + 15 m
+    assert al - ar == pytest.approx(1.1 * w + 0.25) and bl - br == pytest.approx(1.2 * w + 0.25)
+    assert cl - cr == pytest.approx(1.3 * w + 0.25)
+    assert br - ar == pytest.approx(3.5) and cr == ar and ar == -al      # offset; back on lane 1's side
+
+
+@pytest.mark.parametrize("w, last", [(1.5, 3.0), (2.2, 1.3 * 2.2 + 0.25)])
+def test_iso3888_2_course_dimensions(w, last):
+    (a0, a1, ar, al), (b0, b1, br, bl), (c0, c1, cr, cl) = iso3888_2_course(w).sections
+    assert (a1 - a0, b0 - a1, b1 - b0, c0 - b1, c1 - c0, c1) == pytest.approx((12, 13.5, 11, 12.5, 12, 61))
+    assert al - ar == pytest.approx(1.1 * w + 0.25) and bl - br == pytest.approx(w + 1.0)
+    assert br - al == pytest.approx(1.0) and cr == ar
+    assert cl - cr == pytest.approx(last)                                  # 1.3 w + 0.25, at least 3 m
+
+
+@pytest.mark.parametrize("course_fn", [iso3888_1_course, iso3888_2_course])
+def test_reference_path_keeps_the_body_inside_every_lane(course_fn):
+    spec = get_vehicle("sedan")
+    course = course_fn(spec.chassis.width)
+    margin = 0.1
+    path = course_path(course, spec, margin)
+    rear, front, half_w = body_extent(spec)
+    worst = np.inf
+    for s in np.arange(0.0, path.length, 0.25):
+        x, y, heading, _ = path.point(s)
+        c, sn = math.cos(heading), math.sin(heading)
+        for u in np.linspace(rear, front, 9):           # points along both body sides
+            for v in (-half_w, half_w):
+                px, py = x + u * c - v * sn, y + u * sn + v * c
+                for x0, x1, yr, yl in course.sections:
+                    if x0 <= px <= x1:
+                        worst = min(worst, py - yr, yl - py)
+    assert worst > margin - 0.02                        # the LP's small-angle body model holds
+    assert path.point(0.0)[1] == pytest.approx(0.0, abs=1e-9)       # enters on lane 1's centre, straight
+    assert abs(path.point(0.0)[2]) < 1e-6 and abs(path.point(path.length)[2]) < 1e-3
+    with pytest.raises(ValueError, match="margin 0.5"):
+        course_path(course, spec, margin=0.5)            # wider than the slack of lane 1
+
+
+@pytest.mark.parametrize("vehicle", ["sedan", "hmmwv"])
+def test_path_follower_completes_iso3888_1_at_its_reference_speed(vehicle):
+    res = DoubleLaneChange().run(Simulator(vehicle))
+    m = res.metrics
+    assert res.error is None and m["passed"] == 1.0 and m["cones_hit"] == 0
+    assert m["entry_speed"] == pytest.approx(80 / 3.6, abs=3 / 3.6)        # the standard's 80 +- 3 km/h
+    assert m["max_path_deviation"] < 0.05
+    # a 3.5 m offset in 30 m at 80 km/h needs a few m/s^2, far below the friction limit
+    assert 2.0 < m["peak_lateral_acceleration"] < 6.0
+
+
+def test_severe_lane_change_passes_slow_and_fails_fast_and_decelerates_with_throttle_released():
+    slow = SevereLaneChange(speed=50 / 3.6).run(Simulator("sedan")).metrics
+    assert slow["passed"] == 1.0 and slow["exit_speed"] < slow["entry_speed"]
+    fast = SevereLaneChange(speed=90 / 3.6).run(Simulator("sedan"))
+    assert fast.metrics.get("passed", 0.0) == 0.0        # cones hit, off course or rolled over
+    g_mu = 9.80665 * 1.0
+    assert slow["peak_lateral_acceleration"] < 1.1 * g_mu
+
+
+def test_max_entry_speed_brackets_pass_and_fail():
+    v = max_entry_speed(SevereLaneChange, lambda: Simulator("sedan"), lo=12.0, hi=24.0, tol=0.5)
+    assert 12.0 <= v < 24.0
+    assert SevereLaneChange(speed=v).run(Simulator("sedan")).metrics["passed"] == 1.0
+    assert SevereLaneChange(speed=v + 0.5).run(Simulator("sedan")).metrics.get("passed", 0.0) == 0.0
+
+
+@pytest.mark.parametrize("env_id", ["vtr/DoubleLaneChange-v0", "vtr/SevereLaneChange-v0"])
+def test_lane_change_env_driven_by_the_procedure_driver_matches_the_scenario(env_id):
+    env = gym.make(env_id)
+    u = env.unwrapped
+    env.reset(seed=0)
+    total = 0.0
+    while True:
+        _, r, term, trunc, info = env.step(u.driver_action())
+        total += r
+        if term or trunc:
+            break
+    assert term and not trunc and info["metrics"]["passed"] == 1.0
+    scenario = u.scenario_cls().run(Simulator("sedan")).metrics
+    assert info["metrics"]["peak_lateral_acceleration"] == pytest.approx(scenario["peak_lateral_acceleration"], rel=0.02)
+    assert -0.05 < total < 0.0
+
+
+def test_lane_change_env_ends_when_the_vehicle_misses_a_gate():
+    env = gym.make("vtr/DoubleLaneChange-v0")
+    env.reset(seed=0)
+    rewards = []
+    for _ in range(1000):                                 # straight on: outside the offset lane 3
+        _, r, term, trunc, info = env.step(np.array([0.0, 0.2, -1.0], dtype=np.float32))
+        rewards.append(r)
+        if term or trunc:
+            break
+    m = info["metrics"]
+    assert term and m["passed"] == 0.0 and (m["cones_hit"] >= 1 or m["outside_lanes"] == 1.0)
+    assert rewards[-1] < -9.0
