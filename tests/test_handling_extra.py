@@ -64,3 +64,22 @@ def test_random_steer_input_gives_the_yaw_rate_gain():
     assert np.isfinite(m["yaw_rate_phase_lag_deg"]) and m["yaw_rate_phase_lag_deg"] > 0
     with pytest.raises(ValueError, match="input"):
         SineSteer(input=2)
+
+
+def test_iso4138_constant_radius_and_constant_speed_methods_agree():
+    from vtr_env.scenarios import ConstantRadius, SteadyStateCircle
+    sc = ConstantRadius(radius=100.0, ay_rate=0.1, ay_max=4.5)     # quasi-steady: 0.1 m/s^3
+    res = sc.run(Simulator("sedan", road_area=sc.road_area()))
+    assert res.error is None and res.note is None
+    m = res.metrics
+    speed = SteadyStateCircle().run(Simulator("sedan")).metrics
+    assert m["understeer_gradient_deg_per_g"] == pytest.approx(speed["understeer_gradient_deg_per_g"], rel=0.15)
+    assert m["understeer_fit_r2"] > 0.95
+    # at the start (ay = 0.5 m/s^2) the mean road-wheel angle is the Ackermann angle L/R plus K ay
+    rec = res.recording
+    sel = (rec.time > 2.0) & (rec.time < 4.0)
+    ay = rec["ay"][sel].mean()
+    from vtr_env.spec import get_vehicle
+    expected = get_vehicle("sedan").wheelbase / 100.0 + m["understeer_gradient"] * ay
+    assert rec["road_wheel_angle"][sel].mean() == pytest.approx(expected, rel=0.05)
+    assert rec["vx"][-1] ** 2 / 100.0 == pytest.approx(4.5, rel=0.1)      # the speed rose to ay_max on the circle

@@ -53,3 +53,19 @@ def test_four_post_transmissibility_of_the_quarter_car_matches_its_two_mass_mode
                                                [0.0, t.vertical_stiffness])[row]) for fk in f])
         np.testing.assert_allclose(h.gain()[band], theory, rtol=0.08)   # Welch bias at the sharp body peak
     assert 1.0 < res.metrics["body_peak_frequency"] < 2.0 and 7.0 < res.metrics["wheel_peak_frequency"] < 14.0
+
+
+def test_road_drive_follows_a_speed_profile():
+    import numpy as np
+
+    from vtr_env.scenarios import RoadDrive
+    sc = RoadDrive.from_params({"speed_profile": "0:8,100:16,200:10", "length": "200"})
+    res = sc.run(Simulator("sedan", road=sc.make_road(), road_area=sc.road_area()))
+    x, v = res.recording["x"], res.recording["vx"]
+    for q in (60.0, 100.0, 180.0):
+        assert np.interp(q, x, v) == pytest.approx(np.interp(q, [0, 100, 200], [8, 16, 10]), abs=0.8)
+    assert x[-1] >= 200.0
+    with pytest.raises(ValueError, match="speed profile 0:8,100"):
+        RoadDrive(speed_profile="0:8,100")
+    with pytest.raises(ValueError, match="distances must increase"):
+        RoadDrive(speed_profile="0:8,0:9")

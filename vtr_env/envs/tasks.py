@@ -28,7 +28,7 @@ class ScenarioEnv(VehicleEnv):
                  physics_rate: float = 1000.0, max_time: float | None = None, render_mode: str | None = None,
                  **params):
         self.scenario = self.scenario_cls(**params)
-        self.initial_speed = self.scenario.speed
+        self.initial_speed = self.scenario.target_speed(0.0) if hasattr(self.scenario, "target_speed") else self.scenario.speed
         if self.scenario.spec_changes():
             vehicle = override(vehicle if isinstance(vehicle, VehicleSpec) else get_vehicle(vehicle),
                                self.scenario.spec_changes())

@@ -43,6 +43,9 @@ class Scenario:
         for k, v in params.items():
             if k not in fields:
                 raise ValueError(f"scenario {cls.name}: unknown parameter '{k}' (parameters: {', '.join(fields)})")
+            if fields[k].type in ("str", str):
+                kwargs[k] = str(v)
+                continue
             try:
                 kwargs[k] = None if v in (None, "none", "None") else float(v)
             except (TypeError, ValueError):

@@ -139,19 +139,91 @@ class SteadyStateCircle(OpenLoop):
         self.drive(sim, self.settle_time + self.duration, control, progress)
 
     def metrics(self, rec, spec, tire=None):
-        # the quasi-steady ramp up to the highest lateral acceleration reached
-        t_peak = rec.time[int(np.argmax(rec["ay"]))]
-        sel = (rec.time > self.settle_time + 1.0) & (rec.time <= t_peak) & (rec["yaw_rate"] > 1e-3)
-        ay, r, v = rec["ay"][sel], rec["yaw_rate"][sel], rec["vx"][sel]
-        delta = rec["road_wheel_angle"][sel]
-        ug = understeer_gradient(delta, ay, spec.wheelbase, v / r, self.linear_max)
-        bike = bicycle_from_spec(spec, tire)
-        return {"understeer_gradient_deg_per_g": ug["K_deg_per_g"], "understeer_gradient": ug["K"],
-                "understeer_fit_r2": ug["r2"],
-                "sideslip_gradient_deg_per_g": sideslip_gradient(rec["sideslip"][sel], ay, self.linear_max)["deg_per_g"],
-                "roll_gradient_deg_per_g": roll_gradient(rec["roll"][sel], ay, self.linear_max)["deg_per_g"],
-                "max_lateral_acceleration": float(np.abs(rec["ay"]).max()),
-                "bicycle_understeer_gradient_deg_per_g": math.degrees(bike.understeer_gradient * 9.80665)}
+        return _steady_state_metrics(rec, spec, tire, self.settle_time, self.linear_max)
+
+
+def _steady_state_metrics(rec, spec, tire, settle_time, linear_max):
+    """ISO 4138 gradients over the quasi-steady ramp up to the highest lateral acceleration:
+    understeer (delta - L/R vs ay, R = V/r), sideslip and roll, the maximum lateral acceleration
+    and the bicycle model's understeer gradient for reference. The channels are averaged over
+    1 s first (quasi-steady state; removes the closed-loop driver's small corrections)."""
+    from scipy.ndimage import uniform_filter1d
+    width = max(1, int(round(1.0 / rec.meta["timestep"])))
+    ch = {k: uniform_filter1d(rec[k], width) for k in ("ay", "yaw_rate", "vx", "road_wheel_angle", "sideslip", "roll")}
+    t_peak = rec.time[int(np.argmax(ch["ay"]))]
+    sel = (rec.time > settle_time + 1.0) & (rec.time <= t_peak) & (ch["yaw_rate"] > 1e-3)
+    ay, r, v = ch["ay"][sel], ch["yaw_rate"][sel], ch["vx"][sel]
+    ug = understeer_gradient(ch["road_wheel_angle"][sel], ay, spec.wheelbase, v / r, linear_max)
+    bike = bicycle_from_spec(spec, tire)
+    return {"understeer_gradient_deg_per_g": ug["K_deg_per_g"], "understeer_gradient": ug["K"],
+            "understeer_fit_r2": ug["r2"],
+            "sideslip_gradient_deg_per_g": sideslip_gradient(ch["sideslip"][sel], ay, linear_max)["deg_per_g"],
+            "roll_gradient_deg_per_g": roll_gradient(ch["roll"][sel], ay, linear_max)["deg_per_g"],
+            "max_lateral_acceleration": float(np.abs(rec["ay"]).max()),
+            "bicycle_understeer_gradient_deg_per_g": math.degrees(bike.understeer_gradient * 9.80665)}
+
+
+@dataclass
+class ConstantRadius(Scenario):
+    """ISO 4138 steady-state circular driving, constant-radius method: a circle of ``radius``
+    [m] (100 m; the standard also allows smaller radii, not below 30 m) followed closed loop by
+    the preview driver while the speed rises slowly, the lateral acceleration V^2/R by
+    ``ay_rate`` [m/s^3], from ``ay_start`` until the vehicle can no longer hold the circle
+    (lateral error > 1.5 m, a rollover) or ``ay_max`` is reached. Same metrics as the
+    constant-speed method: understeer gradient from (delta - L/R) vs ay with R = V/r, sideslip
+    and roll gradients, maximum lateral acceleration. Keep ``ay_rate`` near 0.1 m/s^3: the
+    drive force of a faster speed rise biases the gradient (sedan: +17 % at 0.2 m/s^3)."""
+
+    name = "constant-radius"
+    summary = "ISO 4138 steady-state circular driving (constant radius, slow speed rise): understeer gradient"
+    radius: float = 100.0
+    ay_start: float = 0.5
+    ay_rate: float = 0.1
+    ay_max: float = 12.0
+    linear_max: float = 4.0
+    settle_time = 4.0
+
+    def __post_init__(self):
+        if self.radius < 10 or self.ay_rate <= 0 or not 0 < self.ay_start < self.ay_max:
+            raise ValueError("constant-radius: radius >= 10 m, ay_rate > 0 and 0 < ay_start < ay_max needed")
+        self.speed = math.sqrt(self.ay_start * self.radius)     # the initial speed [m/s]
+
+    @property
+    def duration(self):
+        return (self.ay_max - self.ay_start) / self.ay_rate
+
+    def road_area(self):
+        r = self.radius + 20.0
+        return (-r, r, -20.0, 2 * r)
+
+    def metrics(self, rec, spec, tire=None):
+        return _steady_state_metrics(rec, spec, tire, self.settle_time, self.linear_max)
+
+    def procedure(self, sim, progress=None):
+        from controllers import Path, PreviewDriver
+        sim.reset(speed=self.speed)
+        path = Path.circle(self.radius, n=721)       # closed: s goes on over the laps
+        steer = PreviewDriver(bicycle_from_spec(sim.spec, sim.tire), preview_time=0.5, dt=self.control_dt)
+        driver = SpeedController(self.speed, kp=0.6, ki=0.3)
+        names = sim.vehicle_state_names
+        idx = [names.index(k) for k in ("x", "y", "yaw", "vx", "yaw_rate", "sideslip")]
+        buf = np.empty(len(names))
+        state = {"s": None}
+        t0 = sim.time + self.settle_time
+
+        def control(s, dt):
+            x, y, yaw, vx, r, beta = s.vehicle_array(buf)[idx]
+            delta, state["s"] = steer.steer(path, x, y, yaw, vx, r, beta, state["s"])
+            if abs(path.frenet(x, y, yaw, state["s"])[1]) > 1.5:
+                raise EndOfTest(f"left the circle at t = {s.time:.3f} s")
+            driver.target = math.sqrt(self.radius * (self.ay_start + self.ay_rate * max(0.0, s.time - t0)))
+            throttle, brake = driver(vx, dt)
+            s.set_controls(road_wheel=delta, throttle=throttle, brake=brake)
+        try:
+            self.drive(sim, self.settle_time + self.duration, control, progress)
+        except EndOfTest as e:
+            if "left the circle" not in str(e):
+                raise
 
 
 @dataclass

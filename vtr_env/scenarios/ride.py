@@ -19,11 +19,19 @@ class _ConstantSpeed(Scenario):
 
     settle_time = 0.0
 
+    def target_speed(self, x: float) -> float:
+        """The speed [m/s] to drive at position x [m]."""
+        return self.speed
+
     def procedure(self, sim, progress=None):
-        sim.reset(speed=self.speed)
-        driver = SpeedController(self.speed)
+        sim.reset(speed=self.target_speed(0.0))
+        driver = SpeedController(self.target_speed(0.0))
+        x = sim.vehicle_state_names.index("x")
+        buf = np.empty(len(sim.vehicle_state_names))
 
         def hold(s, dt):
+            v = s.vehicle_array(buf)
+            driver.target = self.target_speed(v[x])
             throttle, brake = driver(s.forward_speed(), dt)
             s.set_controls(throttle=throttle, brake=brake)
         self.drive(sim, self.duration, hold, progress)
@@ -129,3 +137,49 @@ class RoadDrive(RandomRoad):
 
     name = "road-drive"
     summary = "drive over a given road (ISO 8608, CRG, CSV profile, height map): comfort, loads, IRI"
+    speed_profile: str = ""
+
+    def __post_init__(self):
+        self._profile = parse_speed_profile(self.speed_profile) if self.speed_profile else None
+
+    def target_speed(self, x):
+        if self._profile is None:
+            return self.speed
+        return float(np.interp(x, *self._profile))
+
+    @property
+    def duration(self):
+        if self._profile is None:
+            return self.length / self.speed
+        x = np.linspace(0.0, self.length, 2001)
+        return float(np.trapezoid(1.0 / np.maximum(np.interp(x, *self._profile), 0.5), x)) + 1.0
+
+
+def parse_speed_profile(text: str) -> tuple[np.ndarray, np.ndarray]:
+    """A speed profile (distance [m], speed [m/s]) from ``"x1:v1,x2:v2,..."`` or a CSV file of two
+    columns distance, speed (a header line allowed); linear in between, held beyond the ends."""
+    from pathlib import Path
+    where = text
+    try:
+        if text.endswith(".csv"):
+            if not Path(text).exists():
+                raise ValueError("no such file")
+            rows = [line.split(",") for line in Path(text).read_text().splitlines() if line.strip()]
+            if rows and not _is_number(rows[0][0]):
+                rows = rows[1:]
+        else:
+            rows = [item.split(":") for item in text.split(",")]
+        pts = np.array([[float(a), float(b)] for a, b in rows])
+    except ValueError as e:
+        raise ValueError(f"speed profile {where}: give distance:speed pairs or a CSV of distance,speed ({e})") from None
+    if len(pts) < 1 or np.any(np.diff(pts[:, 0]) <= 0) or np.any(pts[:, 1] <= 0):
+        raise ValueError(f"speed profile {where}: distances must increase and speeds be positive")
+    return pts[:, 0], pts[:, 1]
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
