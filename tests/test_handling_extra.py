@@ -83,3 +83,22 @@ def test_iso4138_constant_radius_and_constant_speed_methods_agree():
     expected = get_vehicle("sedan").wheelbase / 100.0 + m["understeer_gradient"] * ay
     assert rec["road_wheel_angle"][sel].mean() == pytest.approx(expected, rel=0.05)
     assert rec["vx"][-1] ** 2 / 100.0 == pytest.approx(4.5, rel=0.1)      # the speed rose to ay_max on the circle
+
+
+def test_acceleration_on_low_friction_is_traction_limited():
+    """The rear-engined RWD van at full throttle on mu = 0.3: the rear axle's friction limit
+    with the load transfer of the acceleration itself, a = mu g (a/L) / (1 - mu h / L)."""
+    from vtr_env.scenarios import Acceleration
+    from vtr_env.spec import get_vehicle
+    spec = get_vehicle("van")
+    sc = Acceleration(mu_high=0.3, end_speed=15.0)
+    res = sc.run(Simulator(spec, road=sc.make_road()))
+    m = res.metrics
+    assert res.error is None and m["reached_end_speed"] == 1.0
+    mu = 0.3 * spec.tire.friction_x                      # road x tire peak friction
+    L, a, h = spec.wheelbase, spec.chassis.cg_to_front_axle, spec.chassis.cg_height
+    limit = mu * G * (a / L) / (1 - mu * h / L)
+    assert 0.8 * limit < m["mean_acceleration"] <= 1.03 * limit
+    assert m["yaw_deviation"] < 0.01 and m["peak_drive_slip"] > 0.2      # the wheels spin, straight on
+    high = Acceleration(end_speed=15.0).run(Simulator("van")).metrics  # mu = 1: engine-limited, faster
+    assert high["time_to_end_speed"] < 0.8 * m["time_to_end_speed"]

@@ -358,6 +358,75 @@ class JTurn(OpenLoop):
         return _rollover_metrics(rec, self.settle_time)
 
 
+def _friction_road(surface, mu_high, mu_low, jump_distance):
+    """Surface 0 uniform (mu_high), 1 split-mu (mu_high left of the centre line, mu_low right),
+    2 mu-jump (mu_high, then mu_low from jump_distance [m])."""
+    from ..road import FlatRoad, Surface, mu_jump, split_mu
+    kind = int(surface)
+    if kind not in (0, 1, 2):
+        raise ValueError("surface must be 0 (uniform), 1 (split-mu) or 2 (mu-jump)")
+    if kind == 0:
+        return FlatRoad(friction=mu_high)
+    if kind == 1:
+        return Surface(split_mu(mu_high, mu_low), friction=mu_high)
+    return Surface(mu_jump(jump_distance, mu_low), friction=mu_high)
+
+
+@dataclass
+class Acceleration(Scenario):
+    """Straight-line acceleration with the throttle at ``throttle`` from ``speed`` (standstill)
+    to ``end_speed`` (100 km/h), steering held straight, on a uniform, split-mu or mu-jump
+    surface (``surface`` as for braking). Time and distance to the end speed, mean
+    acceleration, peak drive slip ratio (above 3 m/s), yaw and lateral deviation. ``drive_controller(sim, dt)``
+    returning the throttle (e.g. a traction control) replaces the fixed throttle."""
+
+    name = "acceleration"
+    summary = "straight-line acceleration (uniform, split-mu, mu-jump): time to speed, yaw deviation"
+    speed: float = 0.0
+    end_speed: float = 100 / 3.6
+    throttle: float = 1.0
+    surface: float = 0.0
+    mu_high: float = 1.0
+    mu_low: float = 0.3
+    jump_distance: float = 20.0
+    max_time: float = 40.0
+    settle_time = 0.0
+
+    def __post_init__(self):
+        if self.end_speed <= self.speed:
+            raise ValueError("acceleration: end_speed must be above speed")
+        self.drive_controller = None
+
+    def make_road(self):
+        return _friction_road(self.surface, self.mu_high, self.mu_low, self.jump_distance)
+
+    def procedure(self, sim, progress=None):
+        sim.reset(speed=self.speed)
+        sim.set_controls(road_wheel=0.0, throttle=self.throttle, brake=0.0)
+
+        def drive(s, dt):
+            if self.drive_controller is not None:
+                s.set_controls(throttle=self.drive_controller(s, dt))
+            if s.forward_speed() >= self.end_speed:
+                raise EndOfTest("end speed reached")
+        try:
+            self.drive(sim, self.max_time, drive, progress)
+        except EndOfTest as e:
+            if "end speed" not in str(e):
+                raise
+
+    def metrics(self, rec, spec, tire=None):
+        t, v, x, y, yaw = rec.time, rec["vx"], rec["x"], rec["y"], rec["yaw"]
+        reached = bool(v[-1] >= self.end_speed - 0.05)
+        i = int(np.argmax(v >= self.end_speed - 0.05)) if reached else len(v) - 1
+        slip = rec.wheel("slip_ratio")[: i + 1][v[: i + 1] > 3.0]       # defined once rolling
+        return {"time_to_end_speed": float(t[i]) if reached else float("nan"),
+                "distance_to_end_speed": float(np.sum(np.hypot(np.diff(x[: i + 1]), np.diff(y[: i + 1])))),
+                "mean_acceleration": float((v[i] - v[0]) / max(t[i], 1e-9)),
+                "peak_drive_slip": float(slip.max()) if slip.size else float("nan"), "yaw_deviation": float(np.abs(yaw[: i + 1] - yaw[0]).max()),
+                "lateral_deviation": float(np.abs(y[: i + 1] - y[0]).max()), "reached_end_speed": float(reached)}
+
+
 @dataclass
 class Braking(Scenario):
     """Braking from ``speed`` at full pedal (``pedal``) to standstill: on a uniform road
@@ -387,13 +456,7 @@ class Braking(Scenario):
         self.brake_controller = None
 
     def make_road(self):
-        from ..road import FlatRoad, Surface, mu_jump, split_mu
-        kind = int(self.surface)
-        if kind == 0:
-            return FlatRoad(friction=self.mu_high)
-        if kind == 1:
-            return Surface(split_mu(self.mu_high, self.mu_low), friction=self.mu_high)
-        return Surface(mu_jump(self.jump_distance, self.mu_low), friction=self.mu_high)
+        return _friction_road(self.surface, self.mu_high, self.mu_low, self.jump_distance)
 
     def procedure(self, sim, progress=None):
         sim.reset(speed=self.speed)
