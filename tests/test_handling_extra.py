@@ -102,3 +102,34 @@ def test_acceleration_on_low_friction_is_traction_limited():
     assert m["yaw_deviation"] < 0.01 and m["peak_drive_slip"] > 0.2      # the wheels spin, straight on
     high = Acceleration(end_speed=15.0).run(Simulator("van")).metrics  # mu = 1: engine-limited, faster
     assert high["time_to_end_speed"] < 0.8 * m["time_to_end_speed"]
+
+
+def test_fmvss126_sequence_fails_the_passive_hmmwv_and_passes_it_with_esc():
+    from controllers import YawRateESC
+    from vtr_env.scenarios import FMVSS126
+
+    passive = FMVSS126().run(Simulator("hmmwv"))
+    m = passive.metrics
+    sim = Simulator("hmmwv")
+    bike = bicycle_from_spec(sim.spec, sim.tire)
+    # slowly increasing steer (13.5 deg/s): delta(0.3 g) close to the same regression on the
+    # 5 deg/s ramp of the ISO 4138 constant-speed test (the faster ramp adds its response lag)
+    from vtr_env.scenarios import SteadyStateCircle
+    from vtr_env.scenarios.handling import steering_at_03g
+    slow = SteadyStateCircle(speed=80 / 3.6, max_steering_wheel_angle=math.radians(90.0))
+    slow_delta = steering_at_03g(slow.run(Simulator("hmmwv")).recording, slow.settle_time)
+    assert slow_delta < m["delta_03g"] < 1.2 * slow_delta
+    top = min(max(6.5 * m["delta_03g"], math.radians(270)), math.radians(300))
+    assert m["runs"] == 2 * (int((top / m["delta_03g"] - 1.5) / 0.5 + 1e-9) + 1)   # 1.5 delta in 0.5 delta steps, both ways
+    assert m["stability_pass"] == 0.0 and m["max_yaw_rate_ratio_1s"] > 0.35 and m["passed"] == 0.0
+
+    esc = YawRateESC(sim.spec.wheelbase, bike.understeer_gradient, max_torque=2 * float(sim._brake_max.max()), mu=0.75)
+
+    def control(s, dt):
+        st = s.vehicle_state()
+        s.set_controls(brake_torque=esc(st["yaw_rate"], st["road_wheel_angle"], st["vx"]))
+    sc = FMVSS126()
+    sc.chassis_controller = control
+    m = sc.run(sim).metrics
+    assert m["passed"] == 1.0 and m["max_yaw_rate_ratio_1s"] <= 0.35 and m["max_yaw_rate_ratio_1_75s"] <= 0.20
+    assert m["min_lateral_displacement_1_07s"] >= 1.83

@@ -23,7 +23,9 @@ def _steer_for_ay(sim, speed, ay):
 
 class OpenLoop(Scenario):
     """Hold ``speed`` for ``settle_time`` with a speed controller, then run ``steer(t)`` (t from the
-    start of the manoeuvre) with the throttle held or released as the procedure says."""
+    start of the manoeuvre) with the throttle held or released as the procedure says. A
+    ``chassis_controller(sim, dt)`` attribute (e.g. an ESC setting brake torques) runs at every
+    control step of the manoeuvre."""
 
     settle_time = 2.0
     release_throttle = False
@@ -47,8 +49,13 @@ class OpenLoop(Scenario):
         t0 = sim.time
         if self.release_throttle:
             sim.set_controls(throttle=0.0, brake=0.0)
-        self.drive(sim, self.duration, lambda s, dt: s.set_controls(steering_wheel=self.steer(s.time - t0 + dt)),
-                   progress)
+        chassis = getattr(self, "chassis_controller", None)
+
+        def manoeuvre(s, dt):
+            s.set_controls(steering_wheel=self.steer(s.time - t0 + dt))
+            if chassis is not None:
+                chassis(s, dt)
+        self.drive(sim, self.duration, manoeuvre, progress)
 
     def prepare(self, sim):
         pass
@@ -125,7 +132,7 @@ class SteadyStateCircle(OpenLoop):
 
     @property
     def duration(self):
-        return self.max_steering_wheel_angle / self.steer_rate
+        return self.max_steering_wheel_angle / abs(self.steer_rate)
 
     def procedure(self, sim, progress=None):
         sim.reset(speed=self.speed)
@@ -279,6 +286,113 @@ class SineWithDwell(OpenLoop):
                 "lateral_displacement_1_07s": lateral, "peak_lateral_acceleration": float(np.abs(m["ay"]).max()),
                 "stability_pass": float(ratio1 <= 0.35 and ratio175 <= 0.20),
                 "responsiveness_pass": float(lateral >= self.lateral_displacement_limit) if self.scale >= 5 else float("nan")}
+
+
+def steering_at_03g(rec, settle_time: float = 0.0) -> float:
+    """FMVSS 126 S7.6.1 (NHTSA TP-126): the steering-wheel angle [rad] at 0.3 g of a slowly
+    increasing steer run, from the linear regression of the steering-wheel angle on the lateral
+    acceleration between 0.1 g and 0.375 g (the sign of the run's steer)."""
+    from scipy.ndimage import uniform_filter1d
+    g = 9.80665
+    sel = rec.time >= settle_time
+    ay = uniform_filter1d(rec["ay"], max(1, int(round(0.5 / rec.meta["timestep"]))))[sel]
+    sw = rec["steering_wheel_angle"][sel]
+    band = (np.abs(ay) >= 0.1 * g) & (np.abs(ay) <= 0.375 * g)
+    if band.sum() < 10:
+        raise ValueError("slowly increasing steer: the run did not cover 0.1-0.375 g")
+    k, c = np.polyfit(np.abs(ay[band]), np.abs(sw[band]), 1)
+    return float(k * 0.3 * g + c)
+
+
+@dataclass
+class FMVSS126(Scenario):
+    """The FMVSS 126 (49 CFR 571.126) ESC test sequence on one vehicle: slowly increasing steer
+    (S7.6: 80 km/h held, 13.5 deg/s, to the left and to the right, up to ``sis_max_ay``) gives
+    delta(0.3 g), the mean of both directions (``steering_at_03g``); then sine with dwell
+    (S7.9) to the left and to the right at amplitudes from 1.5 delta in steps of ``step`` x delta
+    up to the larger of 6.5 delta and 270 deg, but not above 300 deg. Stability (S5.2.1/2):
+    yaw-rate ratios <= 35 % at 1.0 s and <= 20 % at 1.75 s after completion of steer in every
+    run; responsiveness (S5.2.3): lateral displacement 1.07 s after the beginning of steer >=
+    ``lateral_displacement_limit`` in every run at 5 delta or more. ``chassis_controller(sim,
+    dt)`` (an ESC) acts in the sine-with-dwell runs. A rollover fails the test and ends the
+    series. The recording is the last run's."""
+
+    name = "fmvss126"
+    summary = "FMVSS 126 sequence: slowly increasing steer, sine-with-dwell series both ways, pass/fail"
+    speed: float = 80 / 3.6
+    step: float = 0.5
+    sis_max_ay: float = 0.55 * 9.80665
+    lateral_displacement_limit: float = 1.83
+    settle_time = 2.0
+
+    def __post_init__(self):
+        self.chassis_controller = None
+        self.runs: list[dict] = []
+
+    def procedure(self, sim, progress=None):
+        deltas = []
+        for direction in (1.0, -1.0):
+            sis = SteadyStateCircle(speed=self.speed, steer_rate=direction * math.radians(13.5),
+                                    max_steering_wheel_angle=math.radians(360.0))
+            sis_max = self.sis_max_ay
+
+            def until_ay(s, dt, _settle=sis.settle_time):
+                if s.time > _settle and abs(s.vehicle_state()["ay"]) > sis_max:
+                    raise EndOfTest("sis end")
+            try:
+                _run_with_monitor(sis, sim, until_ay, progress)
+            except EndOfTest as e:
+                if "sis end" not in str(e):
+                    raise
+            deltas.append(steering_at_03g(sim.recording(), sis.settle_time))
+        self.delta_03g = float(np.mean(deltas))
+        top = min(max(6.5 * self.delta_03g, math.radians(270.0)), math.radians(300.0))
+        self.runs = []
+        scale = 1.5
+        while scale * self.delta_03g <= top + 1e-9:
+            for direction in (1.0, -1.0):
+                swd = SineWithDwell(speed=self.speed, scale=scale, direction=direction, delta_03g=self.delta_03g,
+                                    lateral_displacement_limit=self.lateral_displacement_limit)
+                swd.chassis_controller = self.chassis_controller
+                try:
+                    swd.procedure(sim, progress)
+                except EndOfTest as e:            # a rollover fails the test and ends the series
+                    self.runs.append({"scale": scale, "direction": direction, "stability_pass": 0.0,
+                                      "rollover": 1.0})
+                    raise EndOfTest(f"{e} in the sine with dwell at {scale:g} x delta(0.3 g)") from None
+                m = swd.metrics(sim.recording(), sim.spec)
+                self.runs.append({"scale": scale, "direction": direction, **m})
+            scale += self.step
+
+    def metrics(self, rec, spec, tire=None):
+        if not self.runs:
+            raise ValueError("fmvss126: the metrics come from the runs of the procedure itself")
+        stable = all(r["stability_pass"] == 1.0 for r in self.runs)
+        done = [r for r in self.runs if "rollover" not in r]
+        big = [r for r in done if r["scale"] >= 5.0]
+        responsive = all(r["lateral_displacement_1_07s"] >= self.lateral_displacement_limit for r in big) if big \
+            else float("nan")                              # the series ended before 5 delta
+        failing = [r["scale"] for r in self.runs if r["stability_pass"] != 1.0]
+        return {"delta_03g": self.delta_03g, "runs": float(len(self.runs)),
+                "max_yaw_rate_ratio_1s": max((r["yaw_rate_ratio_1s"] for r in done), default=float("nan")),
+                "max_yaw_rate_ratio_1_75s": max((r["yaw_rate_ratio_1_75s"] for r in done), default=float("nan")),
+                "min_lateral_displacement_1_07s": min((r["lateral_displacement_1_07s"] for r in big), default=float("nan")),
+                "first_unstable_scale": min(failing) if failing else float("nan"),
+                "stability_pass": float(stable), "responsiveness_pass": float(responsive),
+                "passed": float(stable and responsive is True)}
+
+
+def _run_with_monitor(scenario, sim, monitor, progress):
+    """Run ``scenario``'s procedure with ``monitor(sim, dt)`` called before every control step."""
+    original = scenario.drive
+
+    def drive(s, duration, control, prog=None):
+        def both(ss, dt):
+            monitor(ss, dt)
+            control(ss, dt)
+        original(s, duration, both, prog)
+    scenario.drive = drive
+    scenario.procedure(sim, progress)
 
 
 @dataclass
