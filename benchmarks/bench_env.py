@@ -1,8 +1,9 @@
 """Environment steps per second at 100 Hz control / 1 kHz physics against the raw physics rate.
 
 The environment's own simulator stepped bare (``sim.step(10)``, same model, road and state)
-is the physics reference; blocks of environment steps and of bare physics steps alternate,
-and the best block of each counts, so that other load on the machine affects both alike.
+is the physics reference; blocks of environment steps and of bare physics steps alternate
+(each from a fresh episode), and the best block of each counts, so that other load on the
+machine affects both alike. Vectorised: two environments, Sync and Async.
 
     python benchmarks/bench_env.py [--steps 3000]
 """
@@ -16,39 +17,45 @@ import numpy as np
 
 import vtr_env  # noqa: F401  (registers the environments)
 
-ENVS = {"vtr/PathFollowing-v0": {"max_time": 600.0}, "vtr/ActiveSuspension-v0": {"length": 3000.0}}
+ENVS = {"vtr/PathFollowing-v0": {}, "vtr/ActiveSuspension-v0": {}}     # their defaults
 
 
-def best_rate(step, n, repeats=7):
-    """Calls per second of ``step`` (best of ``repeats`` blocks of n calls)."""
-    best = 0.0
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for _ in range(n):
-            step()
-        best = max(best, n / (time.perf_counter() - t))
-    return best
-
-
-def single(env_id, kwargs, steps):
+def single(env_id, kwargs, steps, repeats=7):
+    """(env steps/s, bare physics control steps/s): the best of ``repeats`` blocks each; resets
+    (when an episode ends) happen between timed steps, not inside them."""
     env = gym.make(env_id, **kwargs)
     env.reset(seed=0)
     action = np.zeros(env.action_space.shape, dtype=np.float32)
     sim = env.unwrapped.sim
-    block = max(1, steps // 10)
-    env_rate = phys_rate = 0.0
-    for _ in range(5):                             # alternate: env block, physics block
-        env_rate = max(env_rate, best_rate(lambda: env.step(action), block, 1))
-        phys_rate = max(phys_rate, best_rate(lambda: sim.step(10), block, 1))
+    block = max(1, steps // repeats)
+    env_best = phys_best = 0.0
+    for _ in range(repeats):
+        spent = 0.0
+        for _ in range(block):
+            t = time.perf_counter()
+            _, _, term, trunc, _ = env.step(action)
+            spent += time.perf_counter() - t
+            if term or trunc:
+                env.reset()
+        env_best = max(env_best, block / spent)
+        t = time.perf_counter()
+        for _ in range(block):
+            sim.step(10)
+        phys_best = max(phys_best, block / (time.perf_counter() - t))
+        env.reset()
     env.close()
-    return env_rate, phys_rate
+    return env_best, phys_best
 
 
 def vectorised(env_id, kwargs, steps, vector):
     env = vector([lambda: gym.make(env_id, **kwargs) for _ in range(2)])
     env.reset(seed=0)
     action = np.zeros(env.action_space.shape, dtype=np.float32)
-    rate = best_rate(lambda: env.step(action), max(1, steps // 10), 5) * 2
+    n = max(1, steps // 2)
+    t = time.perf_counter()
+    for _ in range(n):
+        env.step(action)                               # vector envs reset finished episodes themselves
+    rate = 2 * n / (time.perf_counter() - t)
     env.close()
     return rate
 

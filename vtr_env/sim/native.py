@@ -102,21 +102,29 @@ def _compile_callback():
 
 def _time_offset(data: mujoco.MjData) -> int:
     """Byte offset of mjData.time, found by probing (no hard-coded struct layout)."""
-    n_words = 1 << 17
+    chunk, max_words = 4096, 1 << 17
     probe = 1234567.890625
+    qpos = data.qpos.ctypes.data
     saved = data.time
     data.time = probe
     try:
-        words = np.ctypeslib.as_array((ctypes.c_double * n_words).from_address(data._address))
-        qpos_ptr = np.ctypeslib.as_array((ctypes.c_uint64 * n_words).from_address(data._address))
-        # mjData.time lies in the header, before the qpos pointer; search only there
-        limit = int(np.nonzero(qpos_ptr == data.qpos.ctypes.data)[0][-1])
-        hits = np.nonzero(words[:limit] == probe)[0]
+        # mjData.time lies in the header, before the first field pointing at the qpos array
+        # (buffer or qpos); read the header chunk by chunk up to there, never beyond
+        hits = []
+        for start in range(0, max_words, chunk):
+            address = data._address + 8 * start
+            ptrs = np.ctypeslib.as_array((ctypes.c_uint64 * chunk).from_address(address))
+            words = np.ctypeslib.as_array((ctypes.c_double * chunk).from_address(address))
+            end = np.nonzero(ptrs == qpos)[0]
+            stop = int(end[0]) if len(end) else chunk
+            hits += [start + int(i) for i in np.nonzero(words[:stop] == probe)[0]]
+            if len(end):
+                break
     finally:
         data.time = saved
     if len(hits) != 1:
         raise RuntimeError("cannot locate mjData.time for the native tire callback")
-    return int(hits[0]) * 8
+    return hits[0] * 8
 
 
 _TIME_OFFSET = None
