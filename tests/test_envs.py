@@ -71,13 +71,13 @@ def test_stanley_and_speed_controllers_follow_the_lane_change():
     env = gym.make("vtr/PathFollowing-v0")
     obs, _ = env.reset(seed=0)
     u = env.unwrapped
-    names = ("lateral_error", "heading_error", "curvature_ahead", "speed_error")
+    names = u.task_obs_names
     steer = StanleyController(u.sim.spec.wheelbase)
     speed = SpeedController(u.target_speed)
     done = False
     total = 0.0
     while not done:
-        e_y, e_psi, kappa, _ = obs[-len(names):]
+        e_y, e_psi, kappa = obs[-len(names):][:3]
         delta = steer(e_y, e_psi, kappa, u.v("vx"))
         throttle, brake = speed(u.v("vx"), u.dt)
         action = np.array([delta / u.sim.spec.steering.max_road_wheel_angle, throttle, 2 * brake - 1], dtype=np.float32)
@@ -88,6 +88,32 @@ def test_stanley_and_speed_controllers_follow_the_lane_change():
     m = info["metrics"]
     assert m["max_lateral_error"] < 0.5 and m["distance"] > 200
     assert m["peak_lateral_acceleration"] > 1.0    # it did change lanes
+    env.close()
+
+
+def test_pure_pursuit_from_the_preview_observation_follows_a_users_circle():
+    """A policy on observations only: pure pursuit with a 1 s look-ahead from preview_y_1s
+    (sin alpha = y / l_d), on a 60 m circle given as points."""
+    phi = np.linspace(0.0, 2 * np.pi, 200)
+    env = gym.make("vtr/PathFollowing-v0", speed=15.0, path=(60 * np.sin(phi), 60 * (1 - np.cos(phi))), max_time=20.0)
+    obs, _ = env.reset(seed=0)
+    u = env.unwrapped
+    i_y, i_v = u.task_obs_names.index("preview_y_1s"), list(vtr_env.envs.OBSERVATION).index("vx")
+    names = len(vtr_env.envs.OBSERVATION)
+    speed = SpeedController(15.0)
+    L = u.sim.spec.wheelbase
+    done = False
+    while not done:
+        v = max(obs[i_v], 1.0)
+        delta = math.atan(2 * L * obs[names + i_y] / (v * 1.0) ** 2)
+        throttle, brake = speed(obs[i_v], u.dt)
+        obs, r, term, trunc, info = env.step(np.array([delta / u.sim.spec.steering.max_road_wheel_angle, throttle,
+                                                       2 * brake - 1], dtype=np.float32))
+        done = term or trunc
+    m = info["metrics"]
+    assert trunc and m["distance"] > 250           # most of the way round, not off the path
+    # pure pursuit cuts a steady circle inside by about l_d^2 / (2 R) ... less: below 0.6 m here
+    assert m["max_lateral_error"] < 0.6
     env.close()
 
 

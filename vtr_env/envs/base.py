@@ -141,7 +141,3 @@ class VehicleEnv(gym.Env):
             self._renderer.close()
             self._renderer = None
         self.sim.close()
-
-
-def heading_error(yaw: float, target: float) -> float:
-    return math.atan2(math.sin(yaw - target), math.cos(yaw - target))

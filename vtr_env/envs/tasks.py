@@ -12,7 +12,7 @@ from ..sim import kernel as K
 from ..spec import VehicleSpec, get_vehicle, override
 from gymnasium import spaces
 
-from .base import VehicleEnv, heading_error
+from .base import VehicleEnv
 
 
 class ScenarioEnv(VehicleEnv):
@@ -328,63 +328,48 @@ class SevereLaneChangeEnv(LaneChangeEnv):
 class PathFollowingEnv(VehicleEnv):
     """Follow a path at a target speed with steering, throttle and brake.
 
-    The path is the x axis with a smooth double lane change (offset ``offset`` [m] over
-    ``length`` [m], cosine transitions) starting at x = 50 m. Extra observations: lateral error
+    ``path``: a controllers.Path, or (x, y) arrays of its points [m], starting near the origin
+    heading +x; by default the x axis with a smooth double lane change (offset ``offset`` [m]
+    over ``length`` [m], cosine transitions) from x = 50 m. Extra observations: lateral error
     [m] (left of the path positive), heading error [rad], path curvature 10 m ahead [1/m],
-    speed error [m/s]. Reward per step: -(e_y^2 + 0.1 e_v^2 + 0.05 a_steer^2) dt; terminated when
-    |e_y| > 4 m or on rollover; truncated at the time limit.
+    speed error [m/s], and the path's lateral offset in the vehicle frame [m] at the distance
+    covered in 0.5 s and in 1 s at the present speed (preview: pure pursuit with a 1 s look-ahead
+    is delta = atan(2 L y_1s / (v 1 s)^2)). Reward per step: -(e_y^2 + 0.1 e_v^2 + 0.05
+    a_steer^2) dt; terminated when |e_y| > 4 m, at the end of the path, or on rollover;
+    truncated at the time limit.
     """
 
-    task_obs_names = ("lateral_error", "heading_error", "curvature_ahead", "speed_error")
+    task_obs_names = ("lateral_error", "heading_error", "curvature_ahead", "speed_error", "preview_y_0_5s",
+                      "preview_y_1s")
 
-    def __init__(self, speed: float = 20.0, offset: float = 3.5, length: float = 120.0, **kwargs):
+    def __init__(self, speed: float = 20.0, offset: float = 3.5, length: float = 120.0, path=None, **kwargs):
+        from controllers import Path
         self.initial_speed = self.target_speed = speed
-        self.offset, self.length = offset, length
+        if path is None:
+            x = np.linspace(-20.0, 400.0, 841)
+            path = Path(x, lane_change_offset(x, 50.0, length / 3, offset))
+        self.path = path if isinstance(path, Path) else Path(*path)
         super().__init__(max_time=kwargs.pop("max_time", 14.0), **kwargs)
 
-    def path(self, x):
-        """(y, dy/dx, d2y/dx2) of the path at x."""
-        x0, L, h = 50.0, self.length / 3, self.offset
-        x = np.asarray(x, dtype=float)
-        y = np.zeros_like(x)
-        dy = np.zeros_like(x)
-        d2 = np.zeros_like(x)
-        for start, sign in ((x0, 1.0), (x0 + 2 * L, -1.0)):   # up, hold, back down
-            s = np.clip((x - start) / L, 0, 1)
-            inside = (x > start) & (x < start + L)
-            y += sign * h * 0.5 * (1 - np.cos(np.pi * s))
-            dy += np.where(inside, sign * h * 0.5 * np.pi / L * np.sin(np.pi * s), 0.0)
-            d2 += np.where(inside, sign * h * 0.5 * (np.pi / L) ** 2 * np.cos(np.pi * s), 0.0)
-        return y, dy, d2
-
-    def _path1(self, x: float) -> tuple[float, float, float]:
-        """``path`` for one x, in plain floats (the per-step hot path)."""
-        x0, L, h = 50.0, self.length / 3, self.offset
-        y = dy = d2 = 0.0
-        for start, sign in ((x0, 1.0), (x0 + 2 * L, -1.0)):
-            s = min(max((x - start) / L, 0.0), 1.0)
-            y += sign * h * 0.5 * (1 - math.cos(math.pi * s))
-            if 0.0 < s < 1.0:
-                dy += sign * h * 0.5 * math.pi / L * math.sin(math.pi * s)
-                d2 += sign * h * 0.5 * (math.pi / L) ** 2 * math.cos(math.pi * s)
-        return y, dy, d2
-
     def task_reset(self, rng):
-        self._errors_at = None
+        self._errors_at = self._s = None
 
     def errors(self):
         if self._errors_at != self.sim.time:   # once per step
-            x, y, yaw = self.v("x"), self.v("y"), self.v("yaw")
-            py, slope, _ = self._path1(x)
-            self._errors = ((y - py) * math.cos(math.atan(slope)), heading_error(yaw, math.atan(slope)))
+            self._s, e_y, e_psi, _ = self.path.frenet(self.v("x"), self.v("y"), self.v("yaw"), self._s)
+            self._errors = (e_y, e_psi)
             self._errors_at = self.sim.time
         return self._errors
 
     def task_obs(self):
         e_y, e_psi = self.errors()
-        _, slope, d2 = self._path1(self.v("x") + 10.0)
-        curvature = d2 / (1 + slope ** 2) ** 1.5
-        return [e_y, e_psi, curvature, self.v("vx") - self.target_speed]
+        x, y, yaw, v = self.v("x"), self.v("y"), self.v("yaw"), max(self.v("vx"), 1.0)
+        c, sn = math.cos(yaw), math.sin(yaw)
+        preview = []
+        for horizon in (0.5, 1.0):
+            px, py, _, _ = self.path.point(self._s + v * horizon)
+            preview.append(-(px - x) * sn + (py - y) * c)
+        return [e_y, e_psi, self.path.point(self._s + 10.0)[3], self.v("vx") - self.target_speed, *preview]
 
     def reward(self, action):
         e_y, _ = self.errors()
@@ -392,16 +377,31 @@ class PathFollowingEnv(VehicleEnv):
         return -(e_y ** 2 + 0.1 * e_v ** 2 + 0.05 * float(action[0]) ** 2) * self.dt
 
     def done(self):
-        return abs(self.errors()[0]) > 4.0 or super().done()
+        return abs(self.errors()[0]) > 4.0 or self._s >= self.path.length or super().done()
 
     def course(self):
-        x = np.linspace(0.0, 400.0, 801)
-        y, _, _ = self.path(x)
-        return [np.column_stack([x, y + dy, np.zeros_like(x)]) for dy in (0.0, -1.5, 1.5)]   # centre line and lane edges
+        s = np.linspace(0.0, self.path.length, 800)
+        pts = np.array([self.path.point(v) for v in s])
+        normal = np.column_stack([-np.sin(pts[:, 2]), np.cos(pts[:, 2])])
+        return [np.column_stack([pts[:, :2] + d * normal, np.zeros(len(s))]) for d in (0.0, -1.5, 1.5)]   # centre, lane edges
 
     def episode_metrics(self):
         rec = self.sim.recording()
-        py, _, _ = self.path(rec["x"])
-        err = rec["y"] - py
+        err, s = [], None
+        for x, y in zip(rec["x"][::5], rec["y"][::5], strict=True):
+            s, e, _, _ = self.path.frenet(x, y, 0.0, s)
+            err.append(e)
+        err = np.array(err)
         return {"max_lateral_error": float(np.abs(err).max()), "rms_lateral_error": float(np.sqrt(np.mean(err ** 2))),
-                "distance": float(rec["x"][-1] - rec["x"][0]), "peak_lateral_acceleration": float(np.abs(rec["ay"]).max())}
+                "distance": float(np.sum(np.hypot(np.diff(rec["x"]), np.diff(rec["y"])))),
+                "peak_lateral_acceleration": float(np.abs(rec["ay"]).max())}
+
+
+def lane_change_offset(x, start: float, transition: float, offset: float):
+    """y(x) of a double lane change: up by ``offset`` over ``transition`` from ``start`` (cosine),
+    held for ``transition``, and back down over the next ``transition`` [m]."""
+    x = np.asarray(x, dtype=float)
+    y = np.zeros_like(x)
+    for x0, sign in ((start, 1.0), (start + 2 * transition, -1.0)):
+        y += sign * offset * 0.5 * (1 - np.cos(np.pi * np.clip((x - x0) / transition, 0.0, 1.0)))
+    return y
