@@ -32,12 +32,13 @@ def test_bump_response_is_linear_in_height_and_grows_with_speed():
     assert fast["max_wheel_load_ratio"] > low["max_wheel_load_ratio"]
 
 
-def test_four_post_transmissibility_of_the_quarter_car_matches_its_two_mass_model():
+@pytest.mark.parametrize("kind", [0, 1])          # log sine sweep, random input
+def test_four_post_transmissibility_of_the_quarter_car_matches_its_two_mass_model(kind):
     import numpy as np
 
     from vtr_env.scenarios import FourPost
     spec = override(get_vehicle("sedan"), {"front.kinematics.camber": [0.0], "front.kinematics.roll_center_height": None})
-    sc = FourPost(amplitude=0.002, f_start=0.5, f_end=20.0, sweep_time=40.0)
+    sc = FourPost(amplitude=0.002, f_start=0.5, f_end=20.0, sweep_time=40.0, input=kind)
     res = sc.run(Simulator(spec, model="quarter", axle="front", log_capacity=50000))
     assert res.error is None
     ax, t = spec.front, spec.tire
@@ -69,3 +70,24 @@ def test_road_drive_follows_a_speed_profile():
         RoadDrive(speed_profile="0:8,100")
     with pytest.raises(ValueError, match="distances must increase"):
         RoadDrive(speed_profile="0:8,0:9")
+
+
+def test_skyhook_as_the_chassis_controller_of_the_random_road_procedure():
+    """The scenario's chassis_controller hook: skyhook lowers the body acceleration r.m.s. of the
+    same procedure on the same road against the passive car."""
+    from controllers import Skyhook
+    from vtr_env.scenarios import RandomRoad
+    from vtr_env.sim import kernel as K
+    spec = get_vehicle("sedan")
+    a, b = spec.chassis.cg_to_front_axle, spec.cg_to_rear_axle
+    sky = Skyhook([a, a, -b, -b], [spec.track_front / 2, -spec.track_front / 2, spec.track_rear / 2,
+                                   -spec.track_rear / 2], c_sky=6000.0)
+
+    def control(s, dt):
+        st = s.vehicle_state()
+        s.set_controls(suspension_force=sky(st["vz"], st["roll_rate"], st["pitch_rate"], s.wout[:, K.W_TRAVEL_RATE]))
+    passive = _run(RandomRoad(length=200.0))
+    sc = RandomRoad(length=200.0)
+    sc.chassis_controller = control
+    active = _run(sc)
+    assert active["az_rms"] < 0.9 * passive["az_rms"]

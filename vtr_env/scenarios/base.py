@@ -97,12 +97,18 @@ class Scenario:
         return ScenarioResult(rec, metrics, error, note)
 
     def drive(self, sim: Simulator, duration: float, control, progress=None):
-        """Step ``duration`` seconds with ``control(sim, dt)`` every control period; ends the test
-        (EndOfTest) when the vehicle rolls over."""
+        """Step ``duration`` seconds with ``control(sim, dt)`` every control period, then the
+        scenario's ``chassis_controller(sim, dt)`` when one is set (an ESC, an active suspension:
+        any controller acting on the vehicle during the test); ends the test (EndOfTest) when the
+        vehicle rolls over."""
+        chassis = getattr(self, "chassis_controller", None)
+
         def guarded(s, dt):
             if s.kind == "full" and abs(s.vehicle_array(self._buffer)[6]) > ROLLOVER_ANGLE:
                 raise EndOfTest(f"rollover at t = {s.time:.3f} s")
             control(s, dt)
+            if chassis is not None:
+                chassis(s, dt)
         self._buffer = np.empty(len(sim.vehicle_state_names))
         sim.run(duration, guarded, self.control_dt, progress)
 

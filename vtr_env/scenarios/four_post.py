@@ -18,7 +18,9 @@ PHASES = {0: (1, 1, 1, 1), 1: (1, 1, -1, -1), 2: (1, -1, 1, -1), 3: (1, -1, -1, 
 class FourPost(Scenario):
     """A four-post rig: the vehicle stands (brakes on) with each wheel on a post whose height
     follows a logarithmic sine sweep from ``f_start`` to ``f_end`` [Hz] over ``sweep_time`` with
-    ``amplitude`` [m]; ``mode`` 0 heave (posts in phase), 1 pitch, 2 roll, 3 warp. Reports the
+    ``amplitude`` [m] (``input`` 0), or random noise (``input`` 1: Gaussian, flat displacement
+    spectrum from ``f_start`` to ``f_end`` and none outside, r.m.s. amplitude / sqrt 2 as the
+    sine's, from ``seed``); ``mode`` 0 heave (posts in phase), 1 pitch, 2 roll, 3 warp. Reports the
     body heave and wheel transmissibility peaks: the body mode and wheel-hop frequencies [Hz]
     and their transmissibility (body vertical displacement / post displacement, from the H1
     estimate). The tire's vertical damping sees the wheel's velocity only (the posts' velocity
@@ -32,12 +34,32 @@ class FourPost(Scenario):
     f_end: float = 25.0
     sweep_time: float = 40.0
     mode: float = 0.0
+    input: float = 0.0
+    seed: float = 1.0
     settle_time = 1.0
 
+    def __post_init__(self):
+        if int(self.input) not in (0, 1) or not 0 < self.f_start < self.f_end:
+            raise ValueError("four-post: input must be 0 (sweep) or 1 (random), and 0 < f_start < f_end")
+        self._noise = None
+
     def post_height(self, t: float) -> float:
-        """The logarithmic sweep [m] at t [s] from its start."""
-        k = math.log(self.f_end / self.f_start) / self.sweep_time
-        return self.amplitude * math.sin(2 * math.pi * self.f_start * (math.exp(k * t) - 1) / k)
+        """The post displacement [m] at t [s] from the start of the input."""
+        if int(self.input) == 0:
+            k = math.log(self.f_end / self.f_start) / self.sweep_time
+            return self.amplitude * math.sin(2 * math.pi * self.f_start * (math.exp(k * t) - 1) / k)
+        if self._noise is None:
+            rate = 20.0 * self.f_end
+            n = int(math.ceil(self.sweep_time * rate)) + 2
+            spectrum = np.fft.rfft(np.random.default_rng(int(self.seed)).standard_normal(n))
+            f = np.fft.rfftfreq(n, 1.0 / rate)
+            spectrum[(f < self.f_start) | (f > self.f_end)] = 0.0
+            x = np.fft.irfft(spectrum, n)
+            self._noise = (rate, x * (self.amplitude / math.sqrt(2.0) / np.sqrt(np.mean(x * x))))
+        rate, x = self._noise
+        u = min(max(t * rate, 0.0), len(x) - 1.000001)
+        i = int(u)
+        return float(x[i] + (u - i) * (x[i + 1] - x[i]))
 
     def make_road(self):
         return None      # built in procedure(): the posts sit under the wheels of the actual vehicle

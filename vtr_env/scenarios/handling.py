@@ -23,9 +23,7 @@ def _steer_for_ay(sim, speed, ay):
 
 class OpenLoop(Scenario):
     """Hold ``speed`` for ``settle_time`` with a speed controller, then run ``steer(t)`` (t from the
-    start of the manoeuvre) with the throttle held or released as the procedure says. A
-    ``chassis_controller(sim, dt)`` attribute (e.g. an ESC setting brake torques) runs at every
-    control step of the manoeuvre."""
+    start of the manoeuvre) with the throttle held or released as the procedure says."""
 
     settle_time = 2.0
     release_throttle = False
@@ -49,13 +47,8 @@ class OpenLoop(Scenario):
         t0 = sim.time
         if self.release_throttle:
             sim.set_controls(throttle=0.0, brake=0.0)
-        chassis = getattr(self, "chassis_controller", None)
-
-        def manoeuvre(s, dt):
-            s.set_controls(steering_wheel=self.steer(s.time - t0 + dt))
-            if chassis is not None:
-                chassis(s, dt)
-        self.drive(sim, self.duration, manoeuvre, progress)
+        self.drive(sim, self.duration, lambda s, dt: s.set_controls(steering_wheel=self.steer(s.time - t0 + dt)),
+                   progress)
 
     def prepare(self, sim):
         pass
