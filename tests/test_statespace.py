@@ -68,13 +68,15 @@ def test_kalman_filter_converges_to_its_riccati_covariance():
         np.testing.assert_allclose(ekf.update(y), kf2.update(y), rtol=1e-12, atol=1e-14)
 
 
-def test_lqr_active_suspension_designed_on_the_linearised_quarter_car():
+@pytest.fixture(scope="module")
+def quarter_car_lqr():
+    """LQR design on the MuJoCo quarter car linearised at speed on a flat road (vertical states
+    body height, travel and their rates) and a runner over one class C road."""
     from vtr_env.road import iso8608_profile
     from vtr_env.sim import Simulator
     from vtr_env.sim.linearize import linearize
     from vtr_env.spec import get_vehicle, override
     spec = override(get_vehicle("sedan"), {"front.kinematics.camber": [0.0], "front.kinematics.roll_center_height": None})
-    # design: linearise at speed on a flat road, keep the vertical states
     flat = Simulator(spec, model="quarter", axle="front")
     flat.reset(speed=15.0)
     flat.step(2000)
@@ -87,19 +89,53 @@ def test_lqr_active_suspension_designed_on_the_linearised_quarter_car():
     x_eq = np.array([flat.data.qpos[1], flat.data.qpos[2], 0.0, 0.0])
     road = iso8608_profile("C", 400.0, 0.05, seed=2, start=-20.0)
 
-    def run(active):
+    def run(control=None):
+        """Body acceleration r.m.s. over 8 s with ``control(data) -> force`` every step (1 kHz, the
+        gain's rate); also the true states and the controller's estimates if it keeps them."""
         sim = Simulator(spec, model="quarter", axle="front", road=road, log_capacity=12000)
         sim.reset(speed=15.0)
-        d = sim.data
-        for _ in range(10000):                      # the gain is for the 1 kHz model: act every step
-            if active:
-                x = np.array([d.qpos[1], d.qpos[2], d.qvel[1], d.qvel[2]]) - x_eq
-                sim.set_controls(suspension_force=np.clip(-K @ x, -3000.0, 3000.0))
+        for _ in range(10000):
+            if control is not None:
+                sim.set_controls(suspension_force=np.clip(control(sim.data), -3000.0, 3000.0))
             sim.step(1)
         a = sim.recording()["a.chassis_z"][2000:]
         return float(np.sqrt(np.mean((a - a.mean()) ** 2)))
-    passive, active = run(False), run(True)
-    assert active < 0.8 * passive
+    return sub, K, x_eq, run
+
+
+def test_lqr_active_suspension_designed_on_the_linearised_quarter_car(quarter_car_lqr):
+    sub, K, x_eq, run = quarter_car_lqr
+    full_state = run(lambda d: -K @ (np.array([d.qpos[1], d.qpos[2], d.qvel[1], d.qvel[2]]) - x_eq))
+    assert full_state < 0.8 * run()
+
+
+def test_lqg_active_suspension_observes_the_states_from_travel_and_body_acceleration(quarter_car_lqr):
+    """The same LQR on the states a Kalman filter estimates from the sensors an active
+    suspension has: a travel sensor and a body accelerometer (with noise). The unknown road
+    height enters as process noise on the body height (the tire sees body height above the road)."""
+    sub, K, x_eq, run = quarter_car_lqr
+    A, B, dt = sub.A, sub.B, sub.dt
+    C = np.vstack([[0.0, 1.0, 0.0, 0.0], (A[2] - np.eye(4)[2]) / dt])      # travel; body acceleration
+    D = np.vstack([[0.0], B[2:3] / dt])
+    sensors = StateSpace(A, B, C, D, dt=dt)
+    assert is_observable(sensors)
+    noise = np.array([1e-4, 0.05])                          # 0.1 mm, 0.05 m/s^2
+    kf = KalmanFilter(sensors, np.diag([1e-3 ** 2, 1e-10, 1e-8, 1e-8]), np.diag(noise ** 2))
+    rng = np.random.default_rng(0)
+    state = {"u": np.zeros(1)}
+    errors = []
+
+    def lqg(d):
+        y = np.array([d.qpos[2] - x_eq[1], d.qacc[1]]) + noise * rng.standard_normal(2)
+        x_hat = kf.update(y, state["u"])
+        errors.append((x_hat[2], d.qvel[1]))
+        state["u"] = np.clip(-K @ x_hat, -3000.0, 3000.0)
+        kf.predict(state["u"])
+        return state["u"]
+    observed = run(lqg)
+    assert observed < 0.6 * run()                           # close to full-state feedback (about 0.4)
+    est, truth = np.array(errors[2000:]).T
+    assert np.corrcoef(est, truth)[0, 1] > 0.95             # the observer tracks the body velocity
 
 
 def test_sideslip_estimated_from_imu_and_steering_tracks_the_truth():
