@@ -91,3 +91,29 @@ def test_skyhook_as_the_chassis_controller_of_the_random_road_procedure():
     sc.chassis_controller = control
     active = _run(sc)
     assert active["az_rms"] < 0.9 * passive["az_rms"]
+
+
+def test_skyhook_groundhook_and_hybrid_on_the_four_post_quarter_car():
+    """Karnopp's skyhook removes the body resonance and worsens wheel hop; groundhook (Valasek et
+    al., Vehicle System Dynamics 28, 1997) damps wheel hop and worsens the body resonance; the
+    hybrid of both beats the passive car on both peaks."""
+    from controllers import Skyhook
+    from vtr_env.scenarios import FourPost
+    from vtr_env.sim import kernel as K
+    spec = override(get_vehicle("sedan"), {"front.kinematics.camber": [0.0], "front.kinematics.roll_center_height": None})
+
+    def peaks(c_sky, c_ground):
+        sc = FourPost(amplitude=0.002, f_start=0.5, f_end=20.0, sweep_time=40.0, control_dt=0.001)
+        if c_sky or c_ground:
+            law = Skyhook([0.0], [0.0], c_sky=c_sky, c_ground=c_ground)
+            sc.chassis_controller = lambda s, dt: s.set_controls(
+                suspension_force=law(s.data.qvel[1], 0.0, 0.0, s.wout[:, K.W_TRAVEL_RATE]))
+        m = sc.run(Simulator(spec, model="quarter", axle="front", log_capacity=50000)).metrics
+        return m["body_peak_transmissibility"], m["wheel_peak_transmissibility"]
+    body, wheel = peaks(0.0, 0.0)
+    sky_body, sky_wheel = peaks(3000.0, 0.0)
+    ground_body, ground_wheel = peaks(0.0, 1500.0)
+    hybrid_body, hybrid_wheel = peaks(2000.0, 1000.0)
+    assert sky_body < 0.5 * body and sky_wheel > wheel
+    assert ground_wheel < 0.85 * wheel and ground_body > body
+    assert hybrid_body < 0.7 * body and hybrid_wheel < wheel

@@ -87,7 +87,11 @@ class FourPost(Scenario):
         phase = np.array(PHASES[int(self.mode)][:len(sim.corners)], dtype=float)
         dt = sim.model.opt.timestep
         n = int(round(self.sweep_time / dt))
+        chassis = getattr(self, "chassis_controller", None)
+        every = max(1, int(round(self.control_dt / dt)))
         for i in range(n):
+            if chassis is not None and i % every == 0:
+                chassis(sim, every * dt)
             posts[offsets] = 1e-9 + self.post_height((i + 1) * dt) * phase
             sim.step(1)
             if progress is not None and i % 100 == 0:
