@@ -75,6 +75,13 @@ def test_iso4138_constant_radius_and_constant_speed_methods_agree():
     speed = SteadyStateCircle().run(Simulator("sedan")).metrics
     assert m["understeer_gradient_deg_per_g"] == pytest.approx(speed["understeer_gradient_deg_per_g"], rel=0.15)
     assert m["understeer_fit_r2"] > 0.95
+    # steering-wheel angle gradient: i K at constant radius, i (K + L / V^2) at constant speed
+    from vtr_env.spec import get_vehicle
+    sedan = get_vehicle("sedan")
+    i_s, v = sedan.steering.ratio, 80 / 3.6
+    assert m["steering_wheel_angle_gradient_deg_per_g"] == pytest.approx(i_s * m["understeer_gradient_deg_per_g"], rel=0.1)
+    assert speed["steering_wheel_angle_gradient_deg_per_g"] == pytest.approx(
+        i_s * (speed["understeer_gradient_deg_per_g"] + math.degrees(sedan.wheelbase / v ** 2) * G), rel=0.03)
     # at the start (ay = 0.5 m/s^2) the mean road-wheel angle is the Ackermann angle L/R plus K ay
     rec = res.recording
     sel = (rec.time > 2.0) & (rec.time < 4.0)

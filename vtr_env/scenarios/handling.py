@@ -144,19 +144,23 @@ class SteadyStateCircle(OpenLoop):
 
 def _steady_state_metrics(rec, spec, tire, settle_time, linear_max):
     """ISO 4138 gradients over the quasi-steady ramp up to the highest lateral acceleration:
-    understeer (delta - L/R vs ay, R = V/r), sideslip and roll, the maximum lateral acceleration
+    understeer (delta - L/R vs ay, R = V/r), steering-wheel angle, sideslip and roll, the maximum
+    lateral acceleration
     and the bicycle model's understeer gradient for reference. The channels are averaged over
     1 s first (quasi-steady state; removes the closed-loop driver's small corrections)."""
     from scipy.ndimage import uniform_filter1d
     width = max(1, int(round(1.0 / rec.meta["timestep"])))
-    ch = {k: uniform_filter1d(rec[k], width) for k in ("ay", "yaw_rate", "vx", "road_wheel_angle", "sideslip", "roll")}
+    ch = {k: uniform_filter1d(rec[k], width) for k in ("ay", "yaw_rate", "vx", "road_wheel_angle", "sideslip", "roll",
+                                                        "steering_wheel_angle")}
     t_peak = rec.time[int(np.argmax(ch["ay"]))]
     sel = (rec.time > settle_time + 1.0) & (rec.time <= t_peak) & (ch["yaw_rate"] > 1e-3)
     ay, r, v = ch["ay"][sel], ch["yaw_rate"][sel], ch["vx"][sel]
     ug = understeer_gradient(ch["road_wheel_angle"][sel], ay, spec.wheelbase, v / r, linear_max)
     bike = bicycle_from_spec(spec, tire)
+    linear = np.abs(ay) <= linear_max
+    sw = np.polyfit(ay[linear], ch["steering_wheel_angle"][sel][linear], 1)[0]     # d(SWA)/d(ay)
     return {"understeer_gradient_deg_per_g": ug["K_deg_per_g"], "understeer_gradient": ug["K"],
-            "understeer_fit_r2": ug["r2"],
+            "understeer_fit_r2": ug["r2"], "steering_wheel_angle_gradient_deg_per_g": math.degrees(sw) * 9.80665,
             "sideslip_gradient_deg_per_g": sideslip_gradient(ch["sideslip"][sel], ay, linear_max)["deg_per_g"],
             "roll_gradient_deg_per_g": roll_gradient(ch["roll"][sel], ay, linear_max)["deg_per_g"],
             "max_lateral_acceleration": float(np.abs(rec["ay"]).max()),
