@@ -47,14 +47,15 @@ def test_bad_and_out_of_range_actions():
     env.close()
 
 
+@pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("vector", ["sync", "async"])
-def test_vector_envs(vector):
+def test_vector_envs(vector, env_id):
     make = gym.vector.SyncVectorEnv if vector == "sync" else gym.vector.AsyncVectorEnv
-    envs = make([lambda: gym.make("vtr/PathFollowing-v0") for _ in range(2)])
+    envs = make([lambda: gym.make(env_id) for _ in range(2)])
     obs, _ = envs.reset(seed=[1, 2])
     assert obs.shape == (2, envs.single_observation_space.shape[0])
     for _ in range(10):
-        obs, reward, term, trunc, info = envs.step(np.zeros((2, 3), dtype=np.float32))
+        obs, reward, term, trunc, info = envs.step(np.zeros((2,) + envs.single_action_space.shape, dtype=np.float32))
     assert np.all(np.isfinite(obs)) and reward.shape == (2,)
     envs.close()
 
