@@ -76,10 +76,14 @@ def test_severe_lane_change_passes_slow_and_fails_fast_and_decelerates_with_thro
 
 
 def test_max_entry_speed_brackets_pass_and_fail():
-    v = max_entry_speed(SevereLaneChange, lambda: Simulator("sedan"), lo=12.0, hi=24.0, tol=0.5)
+    v = max_entry_speed(SevereLaneChange, lambda: Simulator("sedan"), lo=12.0, hi=24.0, tol=0.25)
     assert 12.0 <= v < 24.0
     assert SevereLaneChange(speed=v).run(Simulator("sedan")).metrics["passed"] == 1.0
-    assert SevereLaneChange(speed=v + 0.5).run(Simulator("sedan")).metrics.get("passed", 0.0) == 0.0
+    assert SevereLaneChange(speed=v + 0.25).run(Simulator("sedan")).metrics.get("passed", 0.0) == 0.0
+    # the same search inside the procedure (vtr run severe-lane-change --set search_max_speed=24)
+    res = SevereLaneChange(speed=12.0, search_max_speed=24.0).run(Simulator("sedan"))
+    assert res.metrics["max_entry_speed"] == v and res.metrics["passed"] == 1.0
+    assert res.metrics["entry_speed"] == pytest.approx(v, abs=0.3)      # the recorded run is at that speed
 
 
 @pytest.mark.parametrize("env_id", ["vtr/DoubleLaneChange-v0", "vtr/SevereLaneChange-v0"])

@@ -9,6 +9,7 @@ acceleration than any car has in the short ISO 3888-2 transitions; drivers use t
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -161,7 +162,10 @@ class LaneChange(Scenario):
     path by more than OFF_COURSE, rolls over or has passed the course. Pass when the vehicle
     completes the course with no cone inside its body outline and no part of the body
     outside a lane section at any step; metrics: passed, completed, cones hit, outside lanes, entry and exit speed, peak lateral acceleration, peak yaw rate, peak
-    sideslip, maximum lateral deviation from the path (the driver's tracking error)."""
+    sideslip, maximum lateral deviation from the path (the driver's tracking error). With
+    ``search_max_speed`` above ``speed`` the procedure first finds the highest passing entry
+    speed between the two by bisection (to 0.25 m/s; ``max_entry_speed`` in the metrics) and the
+    recorded run is the one at that speed."""
 
     hold_speed = True
     settle_time = 0.0
@@ -173,14 +177,16 @@ class LaneChange(Scenario):
         """The course in world coordinates: it starts ``lead_in`` ahead of the start (x = 0)."""
         return self.course(spec).shifted(self.lead_in)
 
-    def path(self, spec, tire=None) -> Path:
-        """The reference path for ``spec`` (with its sideslip at the test speed), cached."""
-        key = (spec.model_dump_json(), self.margin, self.speed)
+    def path(self, spec, tire=None, speed: float | None = None) -> Path:
+        """The reference path for ``spec`` (with its sideslip at ``speed``, by default the test
+        speed), cached."""
+        speed = self.speed if speed is None else speed
+        key = (spec.model_dump_json(), self.margin, speed)
         if getattr(self, "_path_key", None) != key:
-            A, B = bicycle_from_spec(spec, tire).state_space(self.speed)
+            A, B = bicycle_from_spec(spec, tire).state_space(speed)
             beta, r = -np.linalg.solve(A, B).ravel()      # steady state per unit steer
             self._path = course_path(self.placed_course(spec), spec, self.margin, lead_in=self.lead_in,
-                                     sideslip_per_curvature=self.speed * beta / r)
+                                     sideslip_per_curvature=speed * beta / r)
             self._path_key = key
         return self._path
 
@@ -209,6 +215,14 @@ class LaneChange(Scenario):
         return road_wheel, SpeedController(self.speed)
 
     def procedure(self, sim, progress=None):
+        if self.search_max_speed > self.speed:       # the highest passing entry speed, then a run at it
+            def passes(v):
+                res = dataclasses.replace(self, speed=v, search_max_speed=0.0).run(sim)
+                return res.error is None and res.metrics.get("passed") == 1.0
+            self._max_entry_speed = _bisect(passes, self.speed, self.search_max_speed, 0.25)
+            if not math.isnan(self._max_entry_speed):
+                dataclasses.replace(self, speed=self._max_entry_speed, search_max_speed=0.0).procedure(sim, progress)
+                return
         sim.reset(speed=self.speed)
         road_wheel, speed = self.driver(sim)
         start, end = self.lead_in, self.lead_in + self.course(sim.spec).end
@@ -230,6 +244,14 @@ class LaneChange(Scenario):
                 raise
 
     def metrics(self, rec, spec, tire=None):
+        if self.search_max_speed <= self.speed:
+            return self._metrics(rec, spec, tire, self.speed)
+        found = getattr(self, "_max_entry_speed", float("nan"))
+        out = self._metrics(rec, spec, tire, self.speed if math.isnan(found) else found)
+        out["max_entry_speed"] = found
+        return out
+
+    def _metrics(self, rec, spec, tire, speed):
         course = self.placed_course(spec)
         cones, body = course.cones(), body_extent(spec)
         hit = np.zeros(len(cones), dtype=bool)
@@ -244,7 +266,7 @@ class LaneChange(Scenario):
         inside = (rec["x"] >= x0) & (rec["x"] <= x1)
         if not inside.any():
             raise ValueError(f"the vehicle did not reach the course (x = {rec['x'][-1]:.1f} m, course from {x0:.1f} m)")
-        path = self.path(spec)
+        path = self.path(spec, tire, speed)
         deviation, s_hint = 0.0, None
         for x, y in zip(rec["x"][inside][::step], rec["y"][inside][::step], strict=True):
             s_hint, e_y, _, _ = path.frenet(x, y, 0.0, s_hint)
@@ -273,6 +295,7 @@ class DoubleLaneChange(LaneChange):
     margin: float = 0.1
     preview_time: float = 0.25
     lead_in: float = 40.0
+    search_max_speed: float = 0.0
 
     def course(self, spec):
         return iso3888_1_course(spec.chassis.width, self.lane_offset)
@@ -290,6 +313,7 @@ class SevereLaneChange(LaneChange):
     margin: float = 0.1
     preview_time: float = 0.25
     lead_in: float = 40.0
+    search_max_speed: float = 0.0
     hold_speed = False
 
     def course(self, spec):
@@ -302,8 +326,16 @@ def max_entry_speed(cls, make_sim, lo: float = 10.0, hi: float = 30.0, tol: floa
     def passes(v):
         res = cls(speed=v, **params).run(make_sim())
         return res.error is None and res.metrics.get("passed") == 1.0
+    return _bisect(passes, lo, hi, tol)
+
+
+def _bisect(passes, lo: float, hi: float, tol: float) -> float:
+    """The highest v in [lo, hi] (to ``tol``) with ``passes(v)``, assuming pass below and fail
+    above one speed; NaN when ``passes(lo)`` is false."""
     if not passes(lo):
         return float("nan")
+    if passes(hi):
+        return hi
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if passes(mid) else (lo, mid)
