@@ -81,6 +81,19 @@ def test_analyze_recomputes_the_run_metrics_and_writes_a_report(tmp_path, capsys
     assert main(["analyze", str(tmp_path / "nothing")]) == 2
 
 
+@pytest.mark.parametrize("scenario", ["double-lane-change", "fmvss126"])
+def test_analyze_of_closed_loop_and_multi_run_procedures(tmp_path, scenario):
+    """A lane change's metrics are recomputed from its log (the course and path from the spec);
+    the FMVSS 126 sequence's come from several runs and are taken as the run reported them."""
+    out = tmp_path / scenario
+    assert main(["run", scenario, "--out", str(out), "--no-rrd"]) == 0
+    assert main(["analyze", str(out)]) == 0
+    run_metrics = json.loads((out / "metrics.json").read_text())["metrics"]
+    analysis = json.loads((out / "analysis" / "metrics.json").read_text())
+    for k, v in run_metrics.items():                    # NaN is written as null
+        assert analysis[f"scenario.{k}"] == (None if v is None else pytest.approx(v, rel=1e-9))
+
+
 def test_tire_test_with_a_property_file(tmp_path, capsys):
     from vtr_env.tire import DATA_DIR
     assert main(["tire-test", str(DATA_DIR / "MagicFormula61_Parameters.tir"), "--out", str(tmp_path)]) == 0

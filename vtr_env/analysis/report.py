@@ -50,7 +50,11 @@ def analyze_run(run_dir: str | Path) -> dict:
         cls = get_scenario(run["scenario"])
         sc = cls(**{k: v for k, v in run.get("parameters", {}).items() if k in cls.parameters()})
         spec = parse_vehicle(run["vehicle_spec"], f"{run_dir}/run.json")
-        metrics.update({f"scenario.{k}": v for k, v in sc.metrics(rec, spec).items()})
+        if sc.metrics_from_recording:
+            metrics.update({f"scenario.{k}": v for k, v in sc.metrics(rec, spec).items()})
+        elif (run_dir / "metrics.json").exists():     # made by several runs: as the procedure reported
+            reported = json.loads((run_dir / "metrics.json").read_text()).get("metrics", {})
+            metrics.update({f"scenario.{k}": v for k, v in reported.items()})
 
     # ride: ISO 2631-1 weighted accelerations at the CG, wheel loads, working space
     if "az" in rec and t[-1] - t[0] > 2.0:

@@ -68,6 +68,12 @@ class Scenario:
         """Area (x0, x1, y0, y1) [m] of the road shown in the model."""
         return (-20.0, 400.0, -25.0, 25.0)
 
+    @property
+    def metrics_from_recording(self) -> bool:
+        """Whether ``metrics`` can be recomputed from the logged run alone (``vtr analyze``);
+        False for procedures made of several runs, whose log keeps the last one."""
+        return True
+
     def course_lines(self, spec) -> list[np.ndarray] | None:
         """Polylines (x, y, z) [m] of the procedure's course (cone lines, reference path) for drawing."""
         return None

@@ -361,6 +361,8 @@ class FMVSS126(Scenario):
                 self.runs.append({"scale": scale, "direction": direction, **m})
             scale += self.step
 
+    metrics_from_recording = False
+
     def metrics(self, rec, spec, tire=None):
         if not self.runs:
             raise ValueError("fmvss126: the metrics come from the runs of the procedure itself")

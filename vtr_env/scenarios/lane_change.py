@@ -190,6 +190,10 @@ class LaneChange(Scenario):
             self._path_key = key
         return self._path
 
+    @property
+    def metrics_from_recording(self):
+        return self.search_max_speed <= self.speed
+
     def course_lines(self, spec):
         """The cone lines of the course and the driver's reference path."""
         path = self.path(spec)
