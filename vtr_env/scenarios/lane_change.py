@@ -3,8 +3,8 @@ obstacle avoidance (severe lane change).
 
 The course is built from the vehicle width as the standards prescribe. The driver follows the
 smoothest path the course allows: the lateral path y(x) of least peak curvature (and curvature
-rate) with the whole vehicle body, yawed along the path, inside every lane section with a
-``margin`` (a linear programme). Following the lane centres instead asks for more lateral
+rate) with the whole vehicle body, yawed along the path less its steady-state sideslip, inside
+every lane section with a ``margin`` (a linear programme). Following the lane centres instead asks for more lateral
 acceleration than any car has in the short ISO 3888-2 transitions; drivers use the lane widths.
 """
 from __future__ import annotations
@@ -161,8 +161,9 @@ class LaneChange(Scenario):
     to the course (and through it when ``hold_speed``). The test ends when the vehicle leaves the
     path by more than OFF_COURSE, rolls over or has passed the course. Pass when the vehicle
     completes the course with no cone inside its body outline and no part of the body
-    outside a lane section at any step; metrics: passed, completed, cones hit, outside lanes, entry and exit speed, peak lateral acceleration, peak yaw rate, peak
-    sideslip, maximum lateral deviation from the path (the driver's tracking error). With
+    outside a lane section at any step; metrics: passed, completed, cones hit, outside lanes,
+    entry and exit speed, peak lateral acceleration, peak yaw rate, peak sideslip, maximum
+    lateral deviation from the path (the driver's tracking error). With
     ``search_max_speed`` above ``speed`` the procedure first finds the highest passing entry
     speed between the two by bisection (to 0.25 m/s; ``max_entry_speed`` in the metrics) and the
     recorded run is the one at that speed."""
@@ -220,12 +221,17 @@ class LaneChange(Scenario):
 
     def procedure(self, sim, progress=None):
         if self.search_max_speed > self.speed:       # the highest passing entry speed, then a run at it
+            def at(v):
+                run = dataclasses.replace(self, speed=v, search_max_speed=0.0)
+                run.chassis_controller = getattr(self, "chassis_controller", None)
+                return run
+
             def passes(v):
-                res = dataclasses.replace(self, speed=v, search_max_speed=0.0).run(sim)
+                res = at(v).run(sim)
                 return res.error is None and res.metrics.get("passed") == 1.0
             self._max_entry_speed = _bisect(passes, self.speed, self.search_max_speed, 0.25)
             if not math.isnan(self._max_entry_speed):
-                dataclasses.replace(self, speed=self._max_entry_speed, search_max_speed=0.0).procedure(sim, progress)
+                at(self._max_entry_speed).procedure(sim, progress)
                 return
         sim.reset(speed=self.speed)
         road_wheel, speed = self.driver(sim)
