@@ -7,6 +7,7 @@ import numpy as np
 
 from ..scenarios import (Braking, Bump, DoubleLaneChange, Fishhook, FourPost, JTurn, RandomRoad, RoadDrive,
                          SevereLaneChange, SineSteer, SineWithDwell, SteadyStateCircle, StepSteer)
+from ..scenarios.base import EndOfTest
 from ..scenarios.lane_change import OFF_COURSE, body_extent
 from ..sim import kernel as K
 from ..spec import VehicleSpec, get_vehicle, override
@@ -28,7 +29,8 @@ class ScenarioEnv(VehicleEnv):
                  physics_rate: float = 1000.0, max_time: float | None = None, render_mode: str | None = None,
                  **params):
         self.scenario = self.scenario_cls(**params)
-        self.initial_speed = self.scenario.target_speed(0.0) if hasattr(self.scenario, "target_speed") else self.scenario.speed
+        profile = getattr(self.scenario, "target_speed", None)     # a speed profile: its speed at the start
+        self.initial_speed = profile(0.0) if profile else self.scenario.speed
         if self.scenario.spec_changes():
             vehicle = override(vehicle if isinstance(vehicle, VehicleSpec) else get_vehicle(vehicle),
                                self.scenario.spec_changes())
@@ -256,8 +258,8 @@ class LaneChangeEnv(ScenarioEnv):
     left positive), its curvature 10 m ahead [1/m], speed error to the entry speed [m/s] and the
     distance to the course entry [m] (negative once inside). Reward per step:
     -(e_y^2 + 0.05 a_steer^2) dt, and -10 for hitting a cone or leaving a lane. Terminated when a
-    cone is hit or the body leaves a lane section (the run is invalid by the standard), off course (|e_y| > OFF_COURSE), on rollover, or
-    5 m past the end of the course (completed); ``info["metrics"]`` then has the procedure's
+    cone is hit or the body leaves a lane section (the run is invalid by the standard), off
+    course (|e_y| > OFF_COURSE), on rollover, or 5 m past the end of the course (completed); ``info["metrics"]`` then has the procedure's
     metrics. ``driver_action()`` is the procedure's own preview driver (a policy on the state)."""
 
     task_obs_names = ("lateral_error", "heading_error", "curvature_ahead", "speed_error", "distance_to_course")
@@ -300,12 +302,16 @@ class LaneChangeEnv(ScenarioEnv):
 
     def done(self):
         e_y, _ = self.errors()
-        return (self._hit.any() or self._outside or abs(e_y) > OFF_COURSE or self.v("x") > self._end + 5.0) or super().done()
+        finished = self._hit.any() or self._outside or self.v("x") > self._end + 5.0
+        return finished or abs(e_y) > OFF_COURSE or super().done()
 
     def driver_action(self) -> np.ndarray:
         """The procedure's driver (preview steering, speed held up to the course and, for
         ISO 3888-1, through it) as an action for the present state."""
-        delta, _, vx = self._steer(self.sim)
+        try:
+            delta, _, vx = self._steer(self.sim)
+        except EndOfTest:                             # off course: straight, brakes on
+            return np.array([0.0, 0.0, 1.0], dtype=np.float32)
         throttle, brake = self._speed(vx, self.dt) if (self.v("x") < self._start or self.scenario.hold_speed) \
             else (0.0, 0.0)
         return np.array([delta / self.sim.spec.steering.max_road_wheel_angle, throttle, 2.0 * brake - 1.0],
