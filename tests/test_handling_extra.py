@@ -140,3 +140,26 @@ def test_fmvss126_sequence_fails_the_passive_hmmwv_and_passes_it_with_esc():
     m = sc.run(sim).metrics
     assert m["passed"] == 1.0 and m["max_yaw_rate_ratio_1s"] <= 0.35 and m["max_yaw_rate_ratio_1_75s"] <= 0.20
     assert m["min_lateral_displacement_1_07s"] >= 1.83
+
+
+def test_traction_control_as_the_drive_controller_of_the_acceleration_procedure():
+    """On ice (mu 0.2) the RWD sedan with Magic Formula tires (whose force falls beyond the peak
+    slip) spins its rear wheels at full throttle, accelerates poorly and yaws away; traction
+    control holds the slip near the peak: it reaches the end speed and stays straight."""
+    from controllers import TractionControl
+    from vtr_env.scenarios import Acceleration
+    from vtr_env.spec import get_vehicle, override
+    spec = override(get_vehicle("sedan"), {"tire": {"model": "mf", "file": "Sedan_Pac02Tire.tir"}})
+
+    def run(tcs):
+        sc = Acceleration(mu_high=0.2, end_speed=12.0, max_time=20.0)
+        if tcs is not None:
+            def drive(s, dt):
+                st = s.vehicle_state()
+                return tcs(1.0, (st["slip_ratio_rl"], st["slip_ratio_rr"]), dt)
+            sc.drive_controller = drive
+        return sc.run(Simulator(spec, road=sc.make_road())).metrics
+    spinning, controlled = run(None), run(TractionControl())
+    assert spinning["peak_drive_slip"] > 1.0 and controlled["peak_drive_slip"] < 0.3
+    assert controlled["reached_end_speed"] == 1.0 and controlled["mean_acceleration"] > 1.5 * spinning["mean_acceleration"]
+    assert controlled["yaw_deviation"] < 0.05 < spinning["yaw_deviation"]
