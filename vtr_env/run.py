@@ -64,8 +64,9 @@ def run_scenario(scenario: str, vehicle: str = "sedan", out: str | Path = "resul
     bar = None
     if progress or (progress is None and sys.stderr.isatty()):
         from tqdm import tqdm
-        total = getattr(sc, "settle_time", 0) + getattr(sc, "hold_time", 0)
-        bar = tqdm(total=round(total, 3), unit="sim-s", desc=f"{scenario} {spec.name}", leave=False)
+        total = getattr(sc, "settle_time", 0.0) + float(getattr(sc, "duration", 0.0) or 0.0)   # simulated s, if known
+        bar = tqdm(total=round(total, 3) if total > 0 else None, unit="sim-s", desc=f"{scenario} {spec.name}",
+                   leave=False)
     try:
         result = sc.run(sim, bar)
     finally:

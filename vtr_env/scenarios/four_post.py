@@ -43,6 +43,10 @@ class FourPost(Scenario):
             raise ValueError("four-post: input must be 0 (sweep) or 1 (random), and 0 < f_start < f_end")
         self._noise = None
 
+    @property
+    def duration(self) -> float:
+        return self.sweep_time
+
     def post_height(self, t: float) -> float:
         """The post displacement [m] at t [s] from the start of the input."""
         if int(self.input) == 0:

@@ -320,7 +320,6 @@ class FMVSS126(Scenario):
     step: float = 0.5
     sis_max_ay: float = 0.55 * 9.80665
     lateral_displacement_limit: float = 1.83
-    settle_time = 2.0
 
     def __post_init__(self):
         self.chassis_controller = None
