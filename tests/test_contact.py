@@ -74,3 +74,31 @@ def test_the_road_appears_in_the_model_as_felt_by_the_tires():
         dist = mujoco.mj_ray(m, d, np.array([x, y, 5.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, hit)
         assert hit[0] == m.geom("road_surface").id
         assert 5.0 - dist == pytest.approx(road.height(x, y)[0], abs=3e-3)
+
+
+@pytest.mark.parametrize("speed", [0.0, 25.0])
+def test_magic_formula_vertical_law_in_the_contact_stage(speed):
+    """With a Magic Formula tire the simulator's wheel load, loaded radius and effective rolling
+    radius follow the .tir file's relations (free radius Q_RE0/Q_V1, load-deflection Q_FZ1/Q_FZ2
+    with speed Q_V2 and pressure PFZ1, DREFF/BREFF/FREFF), standing and rolling."""
+    from pathlib import Path
+
+    from vtr_env.sim import kernel as K
+    from vtr_env.tire.mf import effective_rolling_radius, loaded_radius
+    from vtr_env.tire.tir import read_tir
+    path = Path(__file__).parent / "data" / "tires" / "MagicFormula61_Parameters.tir"
+    tir = read_tir(path)
+    assert tir.params["Q_FZ2"] > 0 and tir.params["Q_V2"] > 0 and tir.params["Q_V1"] > 0
+    spec = override(get_vehicle("sedan"), {"tire": {"model": "mf", "file": str(path)}})
+    sim = Simulator(spec)
+    sim.reset(speed=speed)
+    if speed == 0.0:
+        sim.set_controls(brake=1.0)
+    sim.step(3000)                                   # settled (and rolling freely at speed)
+    w = sim.wout
+    for i in range(4):
+        fz, omega = w[i, K.W_FZ], w[i, K.W_OMEGA]
+        assert w[i, K.W_RL] == pytest.approx(loaded_radius(tir, fz, omega), abs=2e-5)
+        assert w[i, K.W_RE] == pytest.approx(effective_rolling_radius(tir, fz, omega), abs=2e-5)
+    if speed:                                        # free rolling: wheel speed x R_e = road speed
+        assert np.all(np.abs(w[:, K.W_OMEGA] * w[:, K.W_RE] / w[:, K.W_VX] - 1.0) < 0.01)

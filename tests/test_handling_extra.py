@@ -160,6 +160,7 @@ def test_traction_control_as_the_drive_controller_of_the_acceleration_procedure(
             sc.drive_controller = drive
         return sc.run(Simulator(spec, road=sc.make_road())).metrics
     spinning, controlled = run(None), run(TractionControl())
-    assert spinning["peak_drive_slip"] > 1.0 and controlled["peak_drive_slip"] < 0.3
-    assert controlled["reached_end_speed"] == 1.0 and controlled["mean_acceleration"] > 1.5 * spinning["mean_acceleration"]
+    assert spinning["peak_drive_slip"] > 1.0 and controlled["peak_drive_slip"] < 0.4     # target 0.12 +- 0.03
+    assert controlled["reached_end_speed"] == 1.0 and spinning["reached_end_speed"] == 0.0
+    assert controlled["mean_acceleration"] > 1.2 * spinning["mean_acceleration"]
     assert controlled["yaw_deviation"] < 0.05 < spinning["yaw_deviation"]

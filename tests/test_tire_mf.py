@@ -39,7 +39,8 @@ def fd_slope(f, x0, h=1e-5):
 def test_every_file_builds_and_gives_finite_outputs(name):
     t = tire(name)
     assert t.model_id == 2 and t.n_state == 2
-    assert t.unloaded_radius == read_tir(DATA / f"{name}.tir").params["UNLOADED_RADIUS"]
+    g = read_tir(DATA / f"{name}.tir").params
+    assert t.unloaded_radius == pytest.approx(g["UNLOADED_RADIUS"] * g.get("Q_RE0", 1.0), rel=1e-12)   # free radius
     assert t.vertical_stiffness > 0 and t.vertical_damping >= 0
     k, a, g = np.meshgrid(np.linspace(-1, 1, 9), np.linspace(-0.6, 0.6, 7), [-0.05, 0, 0.05])
     for vx in (-20.0, -0.3, 0.0, 0.3, 20.0):

@@ -40,8 +40,9 @@ MAX_GEARS = 8
 N_CI = 11
 # corner float parameters
 (CF_PRELOAD, CF_BUMP_CLEAR, CF_BUMP_K, CF_REB_CLEAR, CF_REB_K, CF_ARB, CF_DRIVE_SHARE, CF_R0, CF_KZ, CF_CZ,
- CF_CONTACT, CF_C_LX, CF_C_LY, CF_ENV_A, CF_ENV_B, CF_ENV_SHIFT, CF_ENV_DX) = range(17)
-N_CF = 17
+ CF_CONTACT, CF_C_LX, CF_C_LY, CF_ENV_A, CF_ENV_B, CF_ENV_SHIFT, CF_ENV_DX,
+ CF_KZ1, CF_KZ2, CF_KZV, CF_RE_D, CF_RE_B, CF_RE_F, CF_FZ0, CF_R_GROWTH) = range(25)   # CF_KZ1..: TireModel.vertical_law
+N_CF = 25
 # vehicle integer parameters
 VI_CHASSIS, VI_ROOT, VI_NGEARS, VI_NSRC, VI_TIRE_MODEL = range(5)
 N_VI = 5
@@ -137,7 +138,9 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
     ch = vi[VI_CHASSIS]
     for i in range(ci.shape[0]):
         wb, ub, root = ci[i, CI_WHEEL], ci[i, CI_UPRIGHT], ci[i, CI_ROOT]
-        r0, kz, cz = cf[i, CF_R0], cf[i, CF_KZ], cf[i, CF_CZ]
+        omega = qvel[ci[i, CI_SPIN_V]]
+        r0 = cf[i, CF_R0] + cf[i, CF_R_GROWTH] * omega * omega     # free radius, centrifugal growth
+        kz, cz = cf[i, CF_KZ], cf[i, CF_CZ]
         wx, wy, wz = xpos[wb, 0], xpos[wb, 1], xpos[wb, 2]
         ax, ay, az = xmat[wb, 1], xmat[wb, 4], xmat[wb, 7]  # spin axis: wheel-frame y in world
         hn = math.hypot(ax, ay)  # horizontal heading of the wheel, for sampling the road
@@ -169,15 +172,16 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
         vlong = vx_ * xcx + vy_ * xcy + vz_ * xcz
         vlat = vx_ * ycx + vy_ * ycy + vz_ * ycz
         vnorm = vx_ * nx + vy_ * ny + vz_ * nz
-        if defl > 0.0:
-            fz = kz * defl - cz * vnorm
+        if defl > 0.0:     # the tire's vertical law (TireModel.vertical_law)
+            fs = (cf[i, CF_KZ1] + cf[i, CF_KZ2] * defl) * defl * (1.0 + cf[i, CF_KZV] * abs(omega))
+            fz = fs - cz * vnorm
             if fz < 0.0:
                 fz = 0.0
-            r_eff = r0 - defl / 3.0
+            fz0 = cf[i, CF_FZ0]
+            r_eff = r0 - (fz0 * cf[i, CF_RE_D] * math.atan(cf[i, CF_RE_B] * fs / fz0) + cf[i, CF_RE_F] * fs) / kz
         else:
             fz = 0.0
             r_eff = r0
-        omega = qvel[ci[i, CI_SPIN_V]]
         vsx = vlong - omega * r_eff
         gamma = math.asin(min(1.0, max(-1.0, na)))
         vdiv = max(abs(vlong), V_SMALL)

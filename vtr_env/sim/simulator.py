@@ -118,7 +118,7 @@ class Simulator:
                           ax.stops.rebound_stiffness, ax.anti_roll_bar,
                           axle_share[axle] / max(n_per_axle[axle], 1),
                           self.tire.unloaded_radius, self.tire.vertical_stiffness, self.tire.vertical_damping,
-                          *self._contact_params())
+                          *self._contact_params(), *self.tire.vertical_law())
         chassis = m.body("chassis").id
         self.vi = np.array([chassis, m.body_rootid[chassis], 0, 0, self.tire.model_id or 0], dtype=np.int64)
         src = dl.motor or dl.engine

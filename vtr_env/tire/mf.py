@@ -639,7 +639,7 @@ class MagicFormulaTire(TireModel):
         self._p = build_params(self.tir, inflation_pressure, limit_slip, damping)
         if not transient:   # steady-state slip (see STEADY_SIGMA)
             self._p[P.SIGX_MODE] = self._p[P.SIGY_MODE] = 3.0
-        self.unloaded_radius = self.tir.params["UNLOADED_RADIUS"]
+        self.unloaded_radius = free_radius(self.tir)          # UNLOADED_RADIUS x Q_RE0, standing
         # at Fz0, with the pressure effect Cz = Cz0 (1 + PFZ1 dpi) of [P] eq. 5 (MF 6.x)
         self.vertical_stiffness = vertical_stiffness(self.tir) * (
             1.0 + self.tir.params.get("PFZ1", 0.0) * _dpi(self.tir, inflation_pressure))
@@ -648,6 +648,20 @@ class MagicFormulaTire(TireModel):
 
     def params(self) -> np.ndarray:
         return self._p
+
+    def vertical_law(self):
+        """The MF 6.1 free radius (``free_radius``: Q_RE0, Q_V1), load-deflection relation
+        (``loaded_radius``: Q_FZ1, Q_FZ2, Q_V2, the pressure factor; not the Fx/Fy terms
+        Q_FCX/Q_FCY) and effective rolling radius (``effective_rolling_radius``: DREFF, BREFF,
+        FREFF) in the simulator's contact stage."""
+        g = self.tir.params
+        fz0, r0 = g["FNOMIN"], g["UNLOADED_RADIUS"]
+        q1, q2 = vertical_coefficients(self.tir)
+        pressure = 1.0 + g.get("PFZ1", 0.0) * _dpi(self.tir, self.inflation_pressure)
+        v0 = g.get("LONGVL", 16.7)
+        return (fz0 * q1 / r0 * pressure, fz0 * q2 / r0 ** 2 * pressure, _get(self.tir, "Q_V2", 0.0) * r0 / v0,
+                g.get("DREFF", 0.0), g.get("BREFF", 0.0), g.get("FREFF", 0.0), fz0,
+                r0 * _get(self.tir, "Q_V1", 0.0) * (r0 / v0) ** 2)
 
     def compute(self, tire_in, state, dt, tire_out):
         mf_tire(self._p, tire_in, state, dt, tire_out)
