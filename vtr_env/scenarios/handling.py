@@ -114,7 +114,8 @@ class SteadyStateCircle(OpenLoop):
     """ISO 4138 steady-state circular driving, constant-speed method: the steering-wheel angle
     rises slowly (``steer_rate``) at constant speed; the understeer gradient comes from
     (delta - L/R) vs ay over the linear range (R = V/r), with the sideslip and roll gradients
-    and the maximum lateral acceleration."""
+    and the maximum lateral acceleration. The ramp ends at ``max_steering_wheel_angle`` or,
+    when given, once the lateral acceleration exceeds ``stop_lateral_acceleration``."""
 
     name = "steady-state-circle"
     summary = "ISO 4138 steady-state circular driving (constant speed, slow steer ramp): understeer gradient"
@@ -122,6 +123,7 @@ class SteadyStateCircle(OpenLoop):
     steer_rate: float = math.radians(5.0)     # steering wheel [rad/s]
     max_steering_wheel_angle: float = math.radians(180.0)
     linear_max: float = 4.0
+    stop_lateral_acceleration: float = 0.0   # [m/s^2]: the ramp ends there (0: at the angle)
 
     @property
     def duration(self):
@@ -132,11 +134,19 @@ class SteadyStateCircle(OpenLoop):
         driver = SpeedController(self.speed, kp=0.6, ki=0.3)
         t0 = sim.time + self.settle_time
         ramp = steering.RampSteer(self.steer_rate, self.max_steering_wheel_angle)
+        ay = sim.vehicle_state_names.index("ay")
+        buf = np.empty(len(sim.vehicle_state_names))
 
         def control(s, dt):
+            if 0 < self.stop_lateral_acceleration < abs(s.vehicle_array(buf)[ay]) and s.time > t0:
+                raise EndOfTest("lateral acceleration reached")
             throttle, brake = driver(s.forward_speed(), dt)
             s.set_controls(throttle=throttle, brake=brake, steering_wheel=ramp(s.time - t0))
-        self.drive(sim, self.settle_time + self.duration, control, progress)
+        try:
+            self.drive(sim, self.settle_time + self.duration, control, progress)
+        except EndOfTest as e:
+            if "lateral acceleration reached" not in str(e):
+                raise
 
     def metrics(self, rec, spec, tire=None):
         return _steady_state_metrics(rec, spec, tire, self.settle_time, self.linear_max)
@@ -329,17 +339,9 @@ class FMVSS126(Scenario):
         deltas = []
         for direction in (1.0, -1.0):
             sis = SteadyStateCircle(speed=self.speed, steer_rate=direction * math.radians(13.5),
-                                    max_steering_wheel_angle=math.radians(360.0))
-            sis_max = self.sis_max_ay
-
-            def until_ay(s, dt, _settle=sis.settle_time):
-                if s.time > _settle and abs(s.vehicle_state()["ay"]) > sis_max:
-                    raise EndOfTest("sis end")
-            try:
-                _run_with_monitor(sis, sim, until_ay, progress)
-            except EndOfTest as e:
-                if "sis end" not in str(e):
-                    raise
+                                    max_steering_wheel_angle=math.radians(360.0),
+                                    stop_lateral_acceleration=self.sis_max_ay)
+            sis.procedure(sim, progress)
             deltas.append(steering_at_03g(sim.recording(), sis.settle_time))
         self.delta_03g = float(np.mean(deltas))
         top = min(max(6.5 * self.delta_03g, math.radians(270.0)), math.radians(300.0))
@@ -378,19 +380,6 @@ class FMVSS126(Scenario):
                 "first_unstable_scale": min(failing) if failing else float("nan"),
                 "stability_pass": float(stable), "responsiveness_pass": float(responsive),
                 "passed": float(stable and responsive is True)}
-
-
-def _run_with_monitor(scenario, sim, monitor, progress):
-    """Run ``scenario``'s procedure with ``monitor(sim, dt)`` called before every control step."""
-    original = scenario.drive
-
-    def drive(s, duration, control, prog=None):
-        def both(ss, dt):
-            monitor(ss, dt)
-            control(ss, dt)
-        original(s, duration, both, prog)
-    scenario.drive = drive
-    scenario.procedure(sim, progress)
 
 
 @dataclass
