@@ -109,7 +109,10 @@ class FrictionEstimator:
     0.3 for ``settle`` s (the first ABS cycles do not yet settle the fit). ``mu`` is also held above the friction
     the car demonstrably uses, |(ax, ay)| / g (filtered).
 
-    Limitations: the peak coefficient of the *longitudinal* force is estimated; combined
+    Limitations: the brush curve's shape is assumed: on a tire whose force peaks at a larger
+    slip than the brush curve saturates (the sedan's Magic Formula tire under a 12 % slip ABS:
+    0.81 for a true 1.20) the estimate stays near the friction in use and ``valid`` does not
+    flag it; the peak coefficient of the *longitudinal* force is estimated; combined
     lateral slip reduces the longitudinal force the model expects (only the |a|/g bound uses
     cornering); one mu for all four wheels (split-mu gives a mix); the ax used must be the
     kinematic acceleration (an IMU's specific force minus gravity, i.e. corrected for pitch
