@@ -76,11 +76,12 @@ def test_the_road_appears_in_the_model_as_felt_by_the_tires():
         assert 5.0 - dist == pytest.approx(road.height(x, y)[0], abs=3e-3)
 
 
-@pytest.mark.parametrize("speed", [0.0, 25.0])
-def test_magic_formula_vertical_law_in_the_contact_stage(speed):
+@pytest.mark.parametrize("speed, steer", [(0.0, 0.0), (25.0, 0.0), (20.0, 0.05)])
+def test_magic_formula_vertical_law_in_the_contact_stage(speed, steer):
     """With a Magic Formula tire the simulator's wheel load, loaded radius and effective rolling
     radius follow the .tir file's relations (free radius Q_RE0/Q_V1, load-deflection Q_FZ1/Q_FZ2
-    with speed Q_V2 and pressure PFZ1, DREFF/BREFF/FREFF), standing and rolling."""
+    with speed Q_V2, pressure PFZ1 and the shear forces Q_FCX/Q_FCY, DREFF/BREFF/FREFF),
+    standing, rolling and cornering."""
     from pathlib import Path
 
     from vtr_env.sim import kernel as K
@@ -92,13 +93,16 @@ def test_magic_formula_vertical_law_in_the_contact_stage(speed):
     spec = override(get_vehicle("sedan"), {"tire": {"model": "mf", "file": str(path)}})
     sim = Simulator(spec)
     sim.reset(speed=speed)
-    if speed == 0.0:
-        sim.set_controls(brake=1.0)
-    sim.step(3000)                                   # settled (and rolling freely at speed)
+    sim.set_controls(brake=1.0) if speed == 0.0 else sim.set_controls(road_wheel=steer)
+    sim.step(3000)                                   # settled (rolling freely, or cornering steadily)
     w = sim.wout
     for i in range(4):
-        fz, omega = w[i, K.W_FZ], w[i, K.W_OMEGA]
-        assert w[i, K.W_RL] == pytest.approx(loaded_radius(tir, fz, omega), abs=2e-5)
+        fz, omega, fx, fy = w[i, K.W_FZ], w[i, K.W_OMEGA], w[i, K.W_FX], w[i, K.W_FY]
+        assert w[i, K.W_RL] == pytest.approx(loaded_radius(tir, fz, omega, fx, fy), abs=2e-5)
         assert w[i, K.W_RE] == pytest.approx(effective_rolling_radius(tir, fz, omega), abs=2e-5)
-    if speed:                                        # free rolling: wheel speed x R_e = road speed
+    if steer:                                        # at 0.6 g the shear term is worth 0.17 mm: it is tested
+        shear = [loaded_radius(tir, w[i, K.W_FZ], w[i, K.W_OMEGA], w[i, K.W_FX], w[i, K.W_FY])
+                 - loaded_radius(tir, w[i, K.W_FZ], w[i, K.W_OMEGA]) for i in range(4)]
+        assert np.abs(shear).max() > 1e-4
+    elif speed:                                      # free rolling: wheel speed x R_e = road speed
         assert np.all(np.abs(w[:, K.W_OMEGA] * w[:, K.W_RE] / w[:, K.W_VX] - 1.0) < 0.01)

@@ -41,8 +41,8 @@ N_CI = 11
 # corner float parameters
 (CF_PRELOAD, CF_BUMP_CLEAR, CF_BUMP_K, CF_REB_CLEAR, CF_REB_K, CF_ARB, CF_DRIVE_SHARE, CF_R0, CF_KZ, CF_CZ,
  CF_CONTACT, CF_C_LX, CF_C_LY, CF_ENV_A, CF_ENV_B, CF_ENV_SHIFT, CF_ENV_DX,
- CF_KZ1, CF_KZ2, CF_KZV, CF_RE_D, CF_RE_B, CF_RE_F, CF_FZ0, CF_R_GROWTH) = range(25)   # CF_KZ1..: TireModel.vertical_law
-N_CF = 25
+ CF_KZ1, CF_KZ2, CF_KZV, CF_RE_D, CF_RE_B, CF_RE_F, CF_FZ0, CF_R_GROWTH, CF_QFCX, CF_QFCY) = range(27)
+N_CF = 27          # CF_KZ1 ... CF_QFCY: TireModel.vertical_law
 # vehicle integer parameters
 VI_CHASSIS, VI_ROOT, VI_NGEARS, VI_NSRC, VI_TIRE_MODEL = range(5)
 N_VI = 5
@@ -173,11 +173,12 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
         vlat = vx_ * ycx + vy_ * ycy + vz_ * ycz
         vnorm = vx_ * nx + vy_ * ny + vz_ * nz
         if defl > 0.0:     # the tire's vertical law (TireModel.vertical_law)
-            fs = (cf[i, CF_KZ1] + cf[i, CF_KZ2] * defl) * defl * (1.0 + cf[i, CF_KZV] * abs(omega))
+            fz0 = cf[i, CF_FZ0]
+            shear = (cf[i, CF_QFCX] * wout[i, W_FX] / fz0) ** 2 + (cf[i, CF_QFCY] * wout[i, W_FY] / fz0) ** 2
+            fs = (cf[i, CF_KZ1] + cf[i, CF_KZ2] * defl) * defl * (1.0 + cf[i, CF_KZV] * abs(omega)) * (1.0 - shear)
             fz = fs - cz * vnorm
             if fz < 0.0:
                 fz = 0.0
-            fz0 = cf[i, CF_FZ0]
             r_eff = r0 - (fz0 * cf[i, CF_RE_D] * math.atan(cf[i, CF_RE_B] * fs / fz0) + cf[i, CF_RE_F] * fs) / kz
         else:
             fz = 0.0

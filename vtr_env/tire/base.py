@@ -48,15 +48,17 @@ class TireModel:
     def params(self) -> np.ndarray:
         return np.zeros(1)
 
-    def vertical_law(self) -> tuple[float, float, float, float, float, float, float, float]:
-        """(k1 [N/m], k2 [N/m^2], kv [s], D, B, F, Fz0 [N], g [m s^2]) of the contact stage's
-        free radius, vertical force and effective rolling radius, for spin omega, deflection
-        rho = R - (loaded radius) and vertical velocity v:
+    def vertical_law(self) -> tuple[float, ...]:
+        """(k1 [N/m], k2 [N/m^2], kv [s], D, B, F, Fz0 [N], g [m s^2], qx, qy) of the contact
+        stage's free radius, vertical force and effective rolling radius, for spin omega,
+        deflection rho = R - (loaded radius), vertical velocity v and the tire's Fx, Fy of the
+        previous step:
             R = unloaded_radius + g omega^2,
-            Fz_spring = (k1 rho + k2 rho^2) (1 + kv |omega|),  Fz = Fz_spring - c_z v,
+            Fz_spring = (k1 rho + k2 rho^2) (1 + kv |omega|) (1 - (qx Fx/Fz0)^2 - (qy Fy/Fz0)^2),
+            Fz = Fz_spring - c_z v,
             R_e = R - (Fz0 D atan(B Fz_spring / Fz0) + F Fz_spring) / vertical_stiffness.
         By default a linear spring and R_e = R0 - rho / 3 (the brush contact)."""
-        return self.vertical_stiffness, 0.0, 0.0, 0.0, 0.0, 1.0 / 3.0, 1.0, 0.0
+        return self.vertical_stiffness, 0.0, 0.0, 0.0, 0.0, 1.0 / 3.0, 1.0, 0.0, 0.0, 0.0
 
     def compute(self, tire_in: np.ndarray, state: np.ndarray, dt: float, tire_out: np.ndarray) -> None:
         raise NotImplementedError

@@ -651,9 +651,9 @@ class MagicFormulaTire(TireModel):
 
     def vertical_law(self):
         """The MF 6.1 free radius (``free_radius``: Q_RE0, Q_V1), load-deflection relation
-        (``loaded_radius``: Q_FZ1, Q_FZ2, Q_V2, the pressure factor; not the Fx/Fy terms
-        Q_FCX/Q_FCY) and effective rolling radius (``effective_rolling_radius``: DREFF, BREFF,
-        FREFF) in the simulator's contact stage."""
+        (``loaded_radius``: Q_FZ1, Q_FZ2, Q_V2, Q_FCX, Q_FCY, the pressure factor) and effective
+        rolling radius (``effective_rolling_radius``: DREFF, BREFF, FREFF) in the simulator's
+        contact stage."""
         g = self.tir.params
         fz0, r0 = g["FNOMIN"], g["UNLOADED_RADIUS"]
         q1, q2 = vertical_coefficients(self.tir)
@@ -661,7 +661,8 @@ class MagicFormulaTire(TireModel):
         v0 = g.get("LONGVL", 16.7)
         return (fz0 * q1 / r0 * pressure, fz0 * q2 / r0 ** 2 * pressure, _get(self.tir, "Q_V2", 0.0) * r0 / v0,
                 g.get("DREFF", 0.0), g.get("BREFF", 0.0), g.get("FREFF", 0.0), fz0,
-                r0 * _get(self.tir, "Q_V1", 0.0) * (r0 / v0) ** 2)
+                r0 * _get(self.tir, "Q_V1", 0.0) * (r0 / v0) ** 2, _get(self.tir, "Q_FCX", 0.0),
+                _get(self.tir, "Q_FCY", 0.0))
 
     def compute(self, tire_in, state, dt, tire_out):
         mf_tire(self._p, tire_in, state, dt, tire_out)
