@@ -12,6 +12,7 @@ from .statespace import (ExtendedKalmanFilter, KalmanFilter, StateSpace, is_cont
 from .suspension import Skyhook
 from .tcs import TractionControl
 
-__all__ = ["PID", "FrictionEstimator", "SideslipEstimator", "SlipControlABS", "Skyhook", "SpeedController", "StanleyController", "TractionControl", "YawRateESC", "StateSpace",
-           "is_controllable", "is_observable", "place_poles", "lqr", "with_integral_action", "observer_gain",
-           "KalmanFilter", "ExtendedKalmanFilter", "Path", "PurePursuit", "PreviewDriver", "LeadLag", "steering"]
+__all__ = ["PID", "FrictionEstimator", "SideslipEstimator", "SlipControlABS", "Skyhook", "SpeedController",
+           "StanleyController", "TractionControl", "YawRateESC", "StateSpace", "is_controllable", "is_observable",
+           "place_poles", "lqr", "with_integral_action", "observer_gain", "KalmanFilter", "ExtendedKalmanFilter", "Path",
+           "PurePursuit", "PreviewDriver", "LeadLag", "steering"]

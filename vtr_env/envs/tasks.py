@@ -259,8 +259,8 @@ class LaneChangeEnv(ScenarioEnv):
     distance to the course entry [m] (negative once inside). Reward per step:
     -(e_y^2 + 0.05 a_steer^2) dt, and -10 for hitting a cone or leaving a lane. Terminated when a
     cone is hit or the body leaves a lane section (the run is invalid by the standard), off
-    course (|e_y| > OFF_COURSE), on rollover, or 5 m past the end of the course (completed); ``info["metrics"]`` then has the procedure's
-    metrics. ``driver_action()`` is the procedure's own preview driver (a policy on the state)."""
+    course (|e_y| > OFF_COURSE), on rollover, or 5 m past the end of the course (completed);
+    ``info["metrics"]`` then has the procedure's metrics. ``driver_action()`` is the procedure's own preview driver (a policy on the state)."""
 
     task_obs_names = ("lateral_error", "heading_error", "curvature_ahead", "speed_error", "distance_to_course")
 

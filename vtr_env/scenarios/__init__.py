@@ -1,15 +1,15 @@
 """Test procedures of the field, runnable headless (``vtr run``), in sweeps and as environments."""
 from .base import Scenario, ScenarioResult
 from .four_post import FourPost
-from .handling import FMVSS126, Acceleration, Braking, ConstantRadius, Fishhook, JTurn, SineSteer, SineWithDwell, SteadyStateCircle
+from .handling import (FMVSS126, Acceleration, Braking, ConstantRadius, Fishhook, JTurn, SineSteer, SineWithDwell,
+                       SteadyStateCircle)
 from .lane_change import DoubleLaneChange, SevereLaneChange
 from .ride import Bump, RandomRoad, RoadDrive
 from .step_steer import StepSteer
 
-SCENARIOS: dict[str, type[Scenario]] = {cls.name: cls for cls in (StepSteer, SineSteer, SteadyStateCircle, ConstantRadius,
-                                                                   DoubleLaneChange, SevereLaneChange, SineWithDwell, FMVSS126, Fishhook, JTurn,
-                                                                   Braking, Acceleration, Bump, RandomRoad,
-                                                                   RoadDrive, FourPost)}
+SCENARIOS: dict[str, type[Scenario]] = {cls.name: cls for cls in (
+    StepSteer, SineSteer, SteadyStateCircle, ConstantRadius, DoubleLaneChange, SevereLaneChange, SineWithDwell,
+    FMVSS126, Fishhook, JTurn, Braking, Acceleration, Bump, RandomRoad, RoadDrive, FourPost)}
 DEFAULT_SCENARIO = "step-steer"
 
 
@@ -21,4 +21,5 @@ def get_scenario(name: str) -> type[Scenario]:
 
 
 __all__ = ["Scenario", "ScenarioResult", "SCENARIOS", "DEFAULT_SCENARIO", "get_scenario", "StepSteer", "SineSteer",
-           "SteadyStateCircle", "ConstantRadius", "DoubleLaneChange", "SevereLaneChange", "SineWithDwell", "FMVSS126", "Fishhook", "JTurn", "Braking", "Acceleration", "Bump", "RandomRoad", "RoadDrive", "FourPost"]
+           "SteadyStateCircle", "ConstantRadius", "DoubleLaneChange", "SevereLaneChange", "SineWithDwell", "FMVSS126",
+           "Fishhook", "JTurn", "Braking", "Acceleration", "Bump", "RandomRoad", "RoadDrive", "FourPost"]

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controllers import SpeedController, steering
+from controllers import Path, PreviewDriver, SpeedController, steering
 
 from ..analysis.bicycle import bicycle_from_spec
 from ..analysis.handling import roll_gradient, sideslip_gradient, steer_frf_metrics, understeer_gradient
@@ -214,7 +214,6 @@ class ConstantRadius(Scenario):
         return _steady_state_metrics(rec, spec, tire, self.settle_time, self.linear_max)
 
     def procedure(self, sim, progress=None):
-        from controllers import Path, PreviewDriver
         sim.reset(speed=self.speed)
         path = Path.circle(self.radius, n=721)       # closed: s goes on over the laps
         steer = PreviewDriver(bicycle_from_spec(sim.spec, sim.tire), preview_time=0.5, dt=self.control_dt)
@@ -478,8 +477,9 @@ class Acceleration(Scenario):
     """Straight-line acceleration with the throttle at ``throttle`` from ``speed`` (standstill)
     to ``end_speed`` (100 km/h), steering held straight, on a uniform, split-mu or mu-jump
     surface (``surface`` as for braking). Time and distance to the end speed, mean
-    acceleration, peak drive slip ratio (above 3 m/s), yaw and lateral deviation. ``drive_controller(sim, dt)``
-    returning the throttle (e.g. a traction control) replaces the fixed throttle."""
+    acceleration, peak drive slip ratio (above 3 m/s), yaw and lateral deviation.
+    ``drive_controller(sim, dt)`` returning the throttle (e.g. a traction control) replaces the
+    fixed throttle."""
 
     name = "acceleration"
     summary = "straight-line acceleration (uniform, split-mu, mu-jump): time to speed, yaw deviation"
@@ -524,7 +524,8 @@ class Acceleration(Scenario):
         return {"time_to_end_speed": float(t[i]) if reached else float("nan"),
                 "distance_to_end_speed": float(np.sum(np.hypot(np.diff(x[: i + 1]), np.diff(y[: i + 1])))),
                 "mean_acceleration": float((v[i] - v[0]) / max(t[i], 1e-9)),
-                "peak_drive_slip": float(slip.max()) if slip.size else float("nan"), "yaw_deviation": float(np.abs(yaw[: i + 1] - yaw[0]).max()),
+                "peak_drive_slip": float(slip.max()) if slip.size else float("nan"),
+                "yaw_deviation": float(np.abs(yaw[: i + 1] - yaw[0]).max()),
                 "lateral_deviation": float(np.abs(y[: i + 1] - y[0]).max()), "reached_end_speed": float(reached)}
 
 

@@ -282,7 +282,8 @@ class LaneChange(Scenario):
             s_hint, e_y, _, _ = path.frenet(x, y, 0.0, s_hint)
             deviation = max(deviation, abs(e_y))
         return {"passed": float(reached and not hit.any() and not outside), "cones_hit": float(hit.sum()),
-                "outside_lanes": float(outside), "completed": float(reached), "entry_speed": float(np.interp(x0, rec["x"], rec["vx"])),
+                "outside_lanes": float(outside), "completed": float(reached),
+                "entry_speed": float(np.interp(x0, rec["x"], rec["vx"])),
                 "exit_speed": float(np.interp(x1, rec["x"], rec["vx"])) if reached else float("nan"),
                 "peak_lateral_acceleration": float(np.abs(rec["ay"][inside]).max()),
                 "peak_yaw_rate": float(np.abs(rec["yaw_rate"][inside]).max()),
