@@ -533,6 +533,25 @@ def road_query(road, x, y):
 
 
 @nb.njit(cache=True)
+def heights_on_line(road, x, y, ex, ey, s0, ds, out):
+    """Road heights [m] at the points (x, y) + (s0 + i ds) (ex, ey), i = 0 .. len(out) - 1, into
+    ``out``: one call for a row of samples (the enveloping cams'), without the normals and friction
+    of ``road_query`` and its per-call cost."""
+    kind = int(road[0])
+    if kind == PLANE:
+        h0, gx, gy = road[1], road[2], road[3]
+        for i in range(out.shape[0]):
+            s = s0 + i * ds
+            out[i] = h0 + gx * (x + s * ex) + gy * (y + s * ey)
+    elif kind == SURFACE:
+        for i in range(out.shape[0]):
+            s = s0 + i * ds
+            out[i] = _surface(road, x + s * ex, y + s * ey)[0]
+    else:
+        out[:] = 0.0
+
+
+@nb.njit(cache=True)
 def road_grip(road, x, y):
     """(texture MPD [m], water film depth [m]) at (x, y); (0, 0) on a road without them (dry)."""
     kind = int(road[0])

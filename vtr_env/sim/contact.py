@@ -45,7 +45,7 @@ import math
 import numba as nb
 import numpy as np
 
-from ..road.base import road_query
+from ..road.base import heights_on_line, road_query
 
 POINT, FOUR_POINT, ENVELOPING = 0, 1, 2
 METHODS = {"point": POINT, "four-point": FOUR_POINT, "enveloping": ENVELOPING}
@@ -131,22 +131,26 @@ def surface_velocity(cp, x):
 
 
 @nb.njit(cache=True, inline="always")
-def _cam(road, cp, x, y, hx, hy, centre, t):
-    """Height of a basic curve (half-length a, height b, order c) resting on the road at
-    ``centre`` (along the heading from (x, y)). The road is sampled at points fixed along the
-    heading line (every dx from its origin), not fixed to the wheel, so the cam height changes
-    continuously as the wheel moves (no sampling jumps on short obstacles)."""
+def _cam_offsets(cp, s0, k_lo, out):
+    """b (shape - 1) [m] of a basic curve (half-length a, height b, order c) centred at ``s0`` along
+    the heading line, at the samples k dx, k = k_lo + i (-inf outside the cam's window): the cam
+    resting on the road stands at max(road height + offset) over the samples."""
     a, b, c, dx, win = cp[CP_A], cp[CP_B], cp[CP_ORDER], cp[CP_DX], cp[CP_WINDOW]
-    s0 = x * hx + y * hy + centre            # the cam centre's coordinate along the heading line
-    k0 = int(math.ceil((s0 - win) / dx))
-    k1 = int(math.floor((s0 + win) / dx))
-    best = -1e300
-    for k in range(k0, k1 + 1):
-        s = k * dx - s0                      # sample relative to the cam centre
-        h = road_point(road, cp, x + (centre + s) * hx, y + (centre + s) * hy, t)[0]
+    for i in range(out.shape[0]):
+        s = (k_lo + i) * dx - s0             # sample relative to the cam centre
+        if abs(s) > win:
+            out[i] = -math.inf
+            continue
         q = 1.0 - abs(s / a) ** c if c != 2.0 else 1.0 - (s / a) ** 2
         shape = 0.0 if q <= 0.0 else (math.sqrt(q) if c == 2.0 else q ** (1.0 / c))
-        z = h + b * shape - b
+        out[i] = b * shape - b
+
+
+@nb.njit(cache=True, inline="always")
+def _highest(heights, offsets):
+    best = -1e300
+    for i in range(heights.shape[0]):
+        z = heights[i] + offsets[i]
         if z > best:
             best = z
     return best
@@ -176,14 +180,32 @@ def contact_plane(cp, road, x, y, hx, hy, rho, t):
         a_c, b_c = patch_size(cp, rho)
         if cp[CP_SHIFT_SCALE] > 0.0:
             shift = cp[CP_SHIFT_SCALE] * a_c
+        # The road is sampled at points fixed along the heading line (every dx from its origin), not
+        # fixed to the wheel, so the cam heights change continuously as the wheel moves (no sampling
+        # jumps on short obstacles). The tracks are offset across the heading, so all of them share
+        # the samples' positions along it, and the cams' shapes there.
+        dx = cp[CP_DX]
+        p = x * hx + y * hy                  # the wheel centre's coordinate along the heading line
+        reach = shift + cp[CP_WINDOW]
+        k_lo = int(math.ceil((p - reach) / dx))
+        m = int(math.floor((p + reach) / dx)) - k_lo + 1
+        buf = np.empty((3, m))
+        heights, front, rear = buf[0], buf[1], buf[2]
+        _cam_offsets(cp, p + shift, k_lo, front)
+        _cam_offsets(cp, p - shift, k_lo, rear)
         n = max(int(cp[CP_TRACKS]), 1)
         h = sx = 0.0
         sv = svv = svh = 0.0
         for j in range(n):
             v = b_c * (2.0 * j / (n - 1) - 1.0) if n > 1 else 0.0
             xj, yj = x + v * lx, y + v * ly
-            zf = _cam(road, cp, xj, yj, hx, hy, shift, t)
-            zr = _cam(road, cp, xj, yj, hx, hy, -shift, t)
+            if cp[CP_DRUM_R] > 0.0:
+                for k in range(m):
+                    r = (k_lo + k) * dx - p
+                    heights[k] = road_point(road, cp, xj + r * hx, yj + r * hy, t)[0]
+            else:
+                heights_on_line(road, xj, yj, hx, hy, k_lo * dx - p, dx, heights)
+            zf, zr = _highest(heights, front), _highest(heights, rear)
             hj = 0.5 * (zf + zr)
             h += hj
             sx += (zf - zr) / (2.0 * shift) if shift > 0 else 0.0
