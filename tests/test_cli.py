@@ -46,6 +46,9 @@ def test_run_with_spec_file_and_vehicle_override(tmp_path):
     (["run", "--set", "speed=fast"], "speed = 'fast' m/s: must be a number in (0, 100] m/s"),
     (["run", "--set", "vehicle.tire.inflation_pressure=-1"], "tire.inflation_pressure = -1"),
     (["run", "--set", "warp=9"], "unknown parameter 'warp'"),
+    (["run", "--timestep", "0"], "--timestep 0.0: must be a number of seconds within 1e-05 .. 0.01"),
+    (["run", "--timestep", "nan"], "--timestep nan: must be a number"),
+    (["run", "--timestep", "0.0015"], "control_dt 0.01 s must be a whole number of physics steps (it is 6.667)"),
 ])
 def test_errors_are_one_clear_line(tmp_path, capsys, args, words):
     assert main(args + ["--out", str(tmp_path / "x")]) == 2
@@ -134,6 +137,19 @@ def test_run_with_tire_and_road_options(tmp_path):
     rec = read_recording(out / "channels.parquet")
     assert np.std(rec["road_z_fl"]) > 1e-4            # the wheels drove the random road
     assert main(["run", "--road", "iso:Q", "--out", str(tmp_path / "q")]) == 2
+
+
+def test_timestep_option_runs_at_that_step(tmp_path):
+    """--timestep 0.002: run.json and the recording at 2 ms, and the ISO 7401 steady-state yaw-rate
+    gain within 0.5 % of the 1 ms run's (handling is converged in the step there)."""
+    gains = {}
+    for dt in ("0.001", "0.002"):
+        out = tmp_path / dt
+        assert main(["run", "--out", str(out), "--no-rrd", "--set", "hold_time=2", "--timestep", dt]) == 0
+        assert json.loads((out / "run.json").read_text())["timestep"] == float(dt)
+        assert np.diff(read_recording(out / "channels.parquet").time[:3]) == pytest.approx([float(dt)] * 2)
+        gains[dt] = json.loads((out / "metrics.json").read_text())["metrics"]["yaw_rate_gain"]["value"]
+    assert gains["0.002"] == pytest.approx(gains["0.001"], rel=0.005)
 
 
 def test_seed_selects_the_random_road(tmp_path):

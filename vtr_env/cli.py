@@ -54,7 +54,7 @@ def cmd_run(args) -> int:
             raise ValueError(f"--seed: scenario {scenario} is deterministic and takes no seed")
         params["seed"] = args.seed
     summary = run_scenario(scenario, args.vehicle, args.out, params, vehicle, rrd=not args.no_rrd,
-                           tire=args.tire, road=args.road, suspension=args.suspension)
+                           tire=args.tire, road=args.road, suspension=args.suspension, timestep=args.timestep)
     w = summary["wall_time"]
     rate = summary["steps"] / max(w["simulation"], 1e-9)
     print(f"{scenario} on {summary['vehicle']}: {summary['simulated_time']:.2f} s simulated in "
@@ -414,6 +414,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="linkage: the multibody linkages from the spec's hardpoints; kc-table: the K&C table fitted "
                         "to them on the K&C rig (default: the spec's own suspension)")
     r.add_argument("--seed", type=int, help="random seed of scenarios with random inputs (e.g. random-road)")
+    r.add_argument("--timestep", type=float, help="physics step [s] (default 0.001; 1e-05 .. 0.01, a whole number "
+                                                 "of steps per control period)")
     r.add_argument("--out", default="results/run", help="results folder (default results/run)")
     r.add_argument("--no-rrd", action="store_true", help="do not write the rerun recording run.rrd")
     r.set_defaults(func=cmd_run)

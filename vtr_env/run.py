@@ -89,13 +89,29 @@ def with_suspension(spec, suspension: str | None):
     return kc_table_spec(spec)
 
 
+def check_timestep(timestep: float | None, control_dt: float) -> float:
+    """The physics step [s] to run at (default 1 ms), checked: 1e-5 .. 0.01 s, and ``control_dt``
+    (the scenario's control period) a whole number of steps, so the drivers act when they mean to."""
+    if timestep is None:
+        timestep = 1e-3
+    if isinstance(timestep, bool) or not isinstance(timestep, (int, float)) or not 1e-5 <= timestep <= 0.01:
+        raise ValueError(f"--timestep {timestep}: must be a number of seconds within 1e-05 .. 0.01")
+    steps = control_dt / timestep
+    if abs(steps - round(steps)) > 1e-6 * steps:
+        raise ValueError(f"--timestep {timestep}: the scenario's control_dt {control_dt} s must be a whole number "
+                         f"of physics steps (it is {steps:.3f})")
+    return float(timestep)
+
+
 def run_scenario(scenario: str, vehicle: str = "sedan", out: str | Path = "results/run",
                  params: dict | None = None, vehicle_overrides: dict | None = None,
                  progress: bool | None = None, rrd: bool = True, recording_id: str | None = None,
                  channels: bool = True, tire: str | None = None, road: str | None = None,
-                 suspension: str | None = None) -> dict:
+                 suspension: str | None = None, timestep: float | None = None) -> dict:
     """Run and write the folder; returns the summary (metrics, error, paths, timing).
 
+    ``timestep``: the physics step [s] (default 1 ms; 1e-5 .. 0.01 s and a whole number of steps per
+    control period of the scenario, ``control_dt``).
     ``suspension``: "linkage" (the multibody linkages of the spec's [front.linkage] and
     [rear.linkage]) or "kc-table" (the K&C-table model fitted to those linkages on the K&C rig,
     vtr_env.kc.report.kc_table_spec); default the spec's own.
@@ -125,11 +141,12 @@ def run_scenario(scenario: str, vehicle: str = "sedan", out: str | Path = "resul
     if vehicle_overrides:
         spec = override(spec, vehicle_overrides)
     spec = with_suspension(spec, suspension)
+    timestep = check_timestep(timestep, sc.control_dt)
     road_obj = road_from_text(road) if road else sc.make_road()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
-    sim = Simulator(spec, road=road_obj, road_area=sc.road_area())
+    sim = Simulator(spec, road=road_obj, road_area=sc.road_area(), timestep=timestep)
     t_ready = time.perf_counter()
     total = sc.simulated_time()
     if total is not None:
