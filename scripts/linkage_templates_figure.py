@@ -1,7 +1,9 @@
 """docs/linkage_templates.png: the hardpoints of each linkage template (left side, hardpoint frame,
 front view y-z and top view x-y), as the spec's [<axle>.linkage.points] names them. Data: the
 shipped vehicles' sets from Project Chrono (HMMWV double wishbone, BMW E90 MacPherson strut with
-its anti-roll bar) and the test sets of tests/linkage_specs.py for the other templates.
+its anti-roll bar, the Sedan's multilink rear: upper A-arm, lateral link_1, trailing link with the
+spring and damper, toe link) and the test sets of tests/linkage_specs.py for the other templates
+(the multilink of four two-force links among them).
 
     python scripts/linkage_templates_figure.py
 """
@@ -25,9 +27,11 @@ from vtr_env.vehicles.linkage import TEMPLATES  # noqa: E402
 
 def main():
     hmmwv, e90 = get_vehicle("hmmwv").front.linkage, get_vehicle("e90").front.linkage
+    sedan = get_vehicle("chrono_sedan").rear.linkage
     sets = {"double-wishbone (HMMWV, Chrono)": (hmmwv.points, "double-wishbone"),
             "macpherson (BMW E90 front, Chrono)": (e90.points, "macpherson"),
-            "multilink (test set)": (MULTILINK["points"], "multilink"),
+            "multilink: A-arm, link_1, trailing link, toe link (Sedan rear, Chrono)": (sedan.points, "multilink"),
+            "multilink: four links (test set)": (MULTILINK["points"], "multilink"),
             "twist-beam (test set)": (TWIST_BEAM["points"], "twist-beam"),
             "solid-axle (test set)": (SOLID_AXLE["points"], "solid-axle")}
     fig, axes = plt.subplots(len(sets), 2, figsize=(12, 4.2 * len(sets)))

@@ -28,9 +28,18 @@ Point = tuple[Real, Real, Real]
 COINCIDENT = 1e-3        # [m] two points of one part closer than this coincide
 
 
-# Each template: its points (required, optional), the bodies whose masses it needs, the
-# bushings it accepts, the bodies a spring/damper/anti-roll-bar link may act on, and pairs of
-# points that span one part (they must not coincide). Point names read as <part>_<where>.
+# Each template: its points (required, and optional ones), the bodies whose masses it needs
+# (and optional bodies, each given with its points), the bushings it accepts, the bodies a
+# spring/damper/anti-roll-bar link may act on, and pairs of points that span one part (they must
+# not coincide). Point names read as <part>_<where>.
+#
+# The multilink's upright is held by five constraints: the tie rod and four of link_1..link_4
+# (two-force links), an upper A-arm ``uca`` (a body on a revolute about uca_front-uca_rear, ball
+# at uca_outer: it counts for two links) and a trailing link ``trailing_link`` (a body on a
+# universal joint at trailing_link_inner, its two axes ``trailing_link_axes``, ball at
+# trailing_link_outer, on which the spring and damper may mount: it counts for one), in any mix
+# that makes four (Project Chrono's ChMultiLink: the A-arm, one lateral link, the trailing link).
+MULTILINK_LINKS = ("link_1", "link_2", "link_3", "link_4")
 TEMPLATES = {
     "double-wishbone": dict(
         points=("wheel_centre", "lca_front", "lca_rear", "lca_outer", "uca_front", "uca_rear", "uca_outer",
@@ -52,14 +61,20 @@ TEMPLATES = {
                ("tie_rod_inner", "tie_rod_outer"), ("wheel_centre", "lca_outer")),
         steerable=True, independent=True),
     "multilink": dict(
-        points=("wheel_centre", "link_1_inner", "link_1_outer", "link_2_inner", "link_2_outer", "link_3_inner",
-                "link_3_outer", "link_4_inner", "link_4_outer", "tie_rod_inner", "tie_rod_outer",
-                "spring_upper", "spring_lower", "damper_upper", "damper_lower"),
-        bodies=(), mounts=("upright",),
-        bushings=("link_1", "link_2", "link_3", "link_4", "tie_rod"),
+        points=("wheel_centre", "tie_rod_inner", "tie_rod_outer", "spring_upper", "spring_lower", "damper_upper",
+                "damper_lower"),
+        optional=("link_1_inner", "link_1_outer", "link_2_inner", "link_2_outer", "link_3_inner", "link_3_outer",
+                  "link_4_inner", "link_4_outer", "uca_front", "uca_rear", "uca_outer", "trailing_link_inner",
+                  "trailing_link_outer"),
+        bodies=(), optional_bodies={"uca": ("uca_front", "uca_rear", "uca_outer"),
+                                    "trailing_link": ("trailing_link_inner", "trailing_link_outer")},
+        mounts=("upright", "uca", "trailing_link"),
+        bushings=("link_1", "link_2", "link_3", "link_4", "tie_rod", "uca_front", "uca_rear"),
         parts=(("link_1_inner", "link_1_outer"), ("link_2_inner", "link_2_outer"), ("link_3_inner", "link_3_outer"),
                ("link_4_inner", "link_4_outer"), ("tie_rod_inner", "tie_rod_outer"),
-               ("spring_upper", "spring_lower"), ("damper_upper", "damper_lower")),
+               ("spring_upper", "spring_lower"), ("damper_upper", "damper_lower"),
+               ("uca_front", "uca_rear"), ("uca_front", "uca_outer"), ("uca_rear", "uca_outer"),
+               ("trailing_link_inner", "trailing_link_outer")),
         steerable=True, independent=True),
     "twist-beam": dict(
         points=("wheel_centre", "pivot", "shear_centre", "spring_upper", "spring_lower", "damper_upper",
@@ -99,20 +114,32 @@ def _finite_table(v, what, x_max, y_max):
 
 class Body(_Strict):
     """A rigid part of the linkage: mass, centre of mass (default: the centroid of its points)
-    and principal moments of inertia about it in vehicle axes (default: an estimate, that of a
-    slender rod along the part's points, or of a 0.15 m radius of gyration for an upright)."""
+    and moments of inertia about it in vehicle axes at design (default: an estimate, that of a
+    slender rod along the part's points, or of a 0.15 m radius of gyration for an upright);
+    ``products`` (Ixy, Ixz, Iyz) complete the tensor where the part's principal axes are not the
+    vehicle's (the left side's; the right side mirrors them)."""
     mass: Real = Field(ge=0.05, le=5000.0, description="[kg]")
     centre: Point | None = Field(None, description="[m], in the axle's hardpoint frame")
-    inertia: Point | None = Field(None, description="principal moments [kg m^2]")
+    inertia: Point | None = Field(None, description="moments Ixx, Iyy, Izz [kg m^2] (principal without products)")
+    products: Point | None = Field(None, description="products of inertia Ixy, Ixz, Iyz [kg m^2]")
 
-    @field_validator("inertia")
-    @classmethod
-    def _inertia(cls, v):
-        if v is not None:
-            s = sorted(v)
+    @model_validator(mode="after")
+    def _inertia(self):
+        if self.products is not None and self.inertia is None:
+            raise ValueError("products: give them with the moments (inertia)")
+        if self.inertia is not None:
+            s = np.linalg.eigvalsh(self.tensor())
             if s[0] <= 0 or s[0] + s[1] < s[2] * (1 - 1e-9):
-                raise ValueError(f"principal moments {list(v)} must be positive and satisfy the triangle inequality")
-        return v
+                raise ValueError(f"inertia {list(self.inertia)}, products {list(self.products or (0, 0, 0))}: the "
+                                 f"principal moments {np.round(s, 6).tolist()} must be positive and satisfy the "
+                                 "triangle inequality")
+        return self
+
+    def tensor(self, side: float = 1.0) -> np.ndarray:
+        """The inertia tensor [kg m^2] in vehicle axes, of the left side (or mirrored, side = -1)."""
+        ixy, ixz, iyz = self.products or (0.0, 0.0, 0.0)
+        ixy, iyz = side * ixy, side * iyz
+        return np.array([[self.inertia[0], ixy, ixz], [ixy, self.inertia[1], iyz], [ixz, iyz, self.inertia[2]]])
 
 
 class Bushing(_Strict):
@@ -200,6 +227,9 @@ class Linkage(_Strict):
     damper_on: str | None = Field(None, description="body of damper_lower")
     bushings: dict[str, Bushing] = Field(default_factory=dict)
     anti_roll_bar: AntiRollBar | None = None
+    trailing_link_axes: tuple[Point, Point] | None = Field(
+        None, description="multilink trailing link: the universal joint's axes at trailing_link_inner, "
+                          "(chassis-fixed, link-fixed) in vehicle axes at design, left side (mirrored for the right)")
     beam_torsional_stiffness: Real | None = Field(None, ge=1.0, le=1e8,
                                                   description="twist beam: torsion of the cross member [N m/rad]")
     static_camber: Real = Field(0.0, ge=-0.2, le=0.2, description="[rad], + top out")
@@ -210,42 +240,53 @@ class Linkage(_Strict):
     @model_validator(mode="after")
     def _check(self):
         t = TEMPLATES[self.template]
-        allowed = set(t["points"]) | set(ARB_POINTS)
+        optional = t.get("optional", ())
+        allowed = set(t["points"]) | set(optional) | set(ARB_POINTS)
         unknown = sorted(set(self.points) - allowed)
         if unknown:
             raise ValueError(f"points: unknown {', '.join(unknown)}; the {self.template} template takes "
-                             f"{', '.join(t['points'])} (and {', '.join(ARB_POINTS)} with an anti-roll bar)")
+                             f"{', '.join(t['points'] + optional)} (and {', '.join(ARB_POINTS)} with an anti-roll bar)")
         needed = [p for p in t["points"] if p not in self.points and not (self.template == "macpherson"
                                                                           and p == "spring_lower")]
         if self.anti_roll_bar is not None:
             needed += [p for p in ARB_POINTS if p not in self.points]
         if needed:
             raise ValueError(f"points: the {self.template} template needs {', '.join(needed)}")
+        if self.template == "multilink":
+            self._check_multilink()
         for a, b in t["parts"] + ((("arb_pivot", "arb_arm_end"), ("arb_arm_end", "arb_link_lower"))
                                   if self.anti_roll_bar else ()):
             if a in self.points and b in self.points:
                 d = math.dist(self.points[a], self.points[b])
                 if d < COINCIDENT:
                     raise ValueError(f"points: {a} and {b} coincide ({d * 1e3:.2f} mm apart)")
+        optional_bodies = t.get("optional_bodies", {})
         missing = [b for b in t["bodies"] if b not in self.bodies]
+        missing += [b for b, pts in optional_bodies.items() if pts[0] in self.points and b not in self.bodies]
         if missing:
             raise ValueError(f"bodies: the {self.template} template needs the masses of {', '.join(missing)}")
-        extra = sorted(set(self.bodies) - set(t["bodies"]))
+        extra = sorted(set(self.bodies) - set(t["bodies"]) - set(optional_bodies))
         if extra:
             raise ValueError(f"bodies: unknown {', '.join(extra)}; the {self.template} template has "
-                             f"{', '.join(t['bodies']) or 'no bodies besides the upright'}")
+                             f"{', '.join(t['bodies'] + tuple(optional_bodies)) or 'no bodies besides the upright'}")
+        for b, pts in optional_bodies.items():
+            if b in self.bodies and pts[0] not in self.points:
+                raise ValueError(f"bodies: {b} is given without its points {', '.join(pts)}")
+        mounts = [b for b in t["mounts"] if b not in optional_bodies or b in self.bodies]
         bad = sorted(set(self.bushings) - set(t["bushings"]))
         if bad:
             raise ValueError(f"bushings: unknown {', '.join(bad)}; the {self.template} template takes "
                              f"{', '.join(t['bushings'])}")
         for field, body in (("spring_on", self.spring_on), ("damper_on", self.damper_on),
                             ("anti_roll_bar.link_on", self.anti_roll_bar and self.anti_roll_bar.link_on)):
-            if body is not None and body not in t["mounts"]:
-                raise ValueError(f"{field}: {body!r} is not a body of the {self.template} template "
-                                 f"({', '.join(t['mounts'])})")
+            if body is not None and body not in mounts:
+                raise ValueError(f"{field}: {body!r} is not a body of this {self.template} linkage "
+                                 f"({', '.join(mounts)})")
         if self.template == "macpherson" and (self.spring_on not in (None, "upright") or
                                               self.damper_on not in (None, "upright")):
             raise ValueError("spring_on, damper_on: a MacPherson strut's spring and damper act on the upright")
+        if self.template != "multilink" and self.trailing_link_axes is not None:
+            raise ValueError("trailing_link_axes: give them for (and only for) a multilink with a trailing link")
         if (self.template == "twist-beam") != (self.beam_torsional_stiffness is not None):
             raise ValueError("beam_torsional_stiffness: give it for (and only for) the twist-beam template")
         upper, lower = self.damper_points()
@@ -260,6 +301,40 @@ class Linkage(_Strict):
             raise ValueError(f"the damper ({upper}-{lower}) tops out at design height: its length {length:.4f} m is at "
                              f"or above stops.rebound_length = {s.rebound_length} m")
         return self
+
+    def _check_multilink(self):
+        """Which of the multilink's locators are given, each with all its points, five constraints
+        on the upright in all; the trailing link's universal joint has two perpendicular axes, and
+        the ball point lies on neither (or the link could spin about it)."""
+        groups = {k: (f"{k}_inner", f"{k}_outer") for k in MULTILINK_LINKS}
+        groups.update(TEMPLATES["multilink"]["optional_bodies"])
+        count = 1                                          # the tie rod
+        for name, pts in groups.items():
+            given = [p for p in pts if p in self.points]
+            if given and len(given) < len(pts):
+                raise ValueError(f"points: {', '.join(given)} given without {', '.join(p for p in pts if p not in given)}")
+            if given:
+                count += 2 if name == "uca" else 1
+        if count != 5:
+            raise ValueError(f"points: the multilink's upright needs five constraints (the tie rod, each of link_1..4 "
+                             f"one, the upper A-arm uca two, the trailing link one); these points give {count}")
+        has_tl = "trailing_link_inner" in self.points
+        if has_tl != (self.trailing_link_axes is not None):
+            raise ValueError("trailing_link_axes: give them for (and only for) a multilink with a trailing link")
+        if has_tl:
+            axes = [np.asarray(a, float) for a in self.trailing_link_axes]
+            if min(np.linalg.norm(a) for a in axes) < 1e-6:
+                raise ValueError(f"trailing_link_axes: {[list(a) for a in axes]}: an axis has zero length")
+            e1, e2 = (a / np.linalg.norm(a) for a in axes)
+            if abs(e1 @ e2) > math.sin(math.radians(1.0)):
+                raise ValueError(f"trailing_link_axes: the universal joint's axes must be perpendicular (within 1 deg); "
+                                 f"they are {math.degrees(math.acos(min(1.0, abs(e1 @ e2)))):.1f} deg apart")
+            arm = np.subtract(self.points["trailing_link_outer"], self.points["trailing_link_inner"])
+            for e, which in ((e1, "chassis-fixed"), (e2, "link-fixed")):
+                off = np.linalg.norm(arm - (arm @ e) * e)
+                if off < COINCIDENT * 10:
+                    raise ValueError(f"trailing_link_axes: the {which} axis passes {off * 1e3:.1f} mm from "
+                                     "trailing_link_outer (trailing_link_inner to trailing_link_outer lies along it)")
 
     def damper_points(self) -> tuple[str, str]:
         return ("strut_top", "strut_lower") if self.template == "macpherson" else ("damper_upper", "damper_lower")

@@ -199,7 +199,8 @@ def _joint_point(part):
 def _tree_name(part) -> str:
     """The channel name of a part's connection to its parent."""
     c, _, role = part.name.partition("_")
-    return {"lca": f"{c}_lca_inner", "uca": f"{c}_uca_inner", "strut": f"{c}_strut_top", "beam": f"{c}_beam_mount"}.get(
+    return {"lca": f"{c}_lca_inner", "uca": f"{c}_uca_inner", "strut": f"{c}_strut_top", "beam": f"{c}_beam_mount",
+            "trailing_link": f"{c}_trailing_link_inner"}.get(
         role, f"{c}_{part.joints[0].name.partition('_')[2]}" if part.joints else f"{c}_spindle")
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...tire import tire_geometry
-from ...vehicles.linkage import BUSHING_DIRECTIONS, Body, Bushing, Linkage
+from ...vehicles.linkage import BUSHING_DIRECTIONS, MULTILINK_LINKS, Body, Bushing, Linkage
 from ...vehicles.spec import G, VehicleSpec
 
 CHASSIS, RACK = "chassis", "rack"
@@ -192,11 +192,17 @@ class _Side:
         q[1] *= self.sign
         return q
 
+    def axis(self, v) -> np.ndarray:
+        """A direction given for the left side (vehicle axes), as a unit vector of this side."""
+        e = unit(v)
+        e[1] *= self.sign
+        return e
+
     def body(self, name, parent, spec_body: Body, points, joints, segments=(), default_com=None):
         com = self.at(spec_body.centre) if spec_body.centre is not None else (
             default_com if default_com is not None else np.mean([self.p[k] for k in points], axis=0))
         if spec_body.inertia is not None:
-            inertia = np.diag(spec_body.inertia).astype(float)
+            inertia = spec_body.tensor(self.sign)
         elif name.endswith("upright"):
             inertia = spec_body.mass * 0.15 ** 2 * np.eye(3)
         else:
@@ -313,16 +319,34 @@ def _independent_side(side: _Side, steered: bool, bushings):
         closures.append(Closure(f"{c}_lower_ball", f"{c}_upright", f"{c}_lca", p["lca_outer"],
                                 ("strut_top", "strut_lower", "lca_outer", "lca_front", "lca_rear")))
         elements = _elements(side, lk, "upright", strut=f"{c}_strut")
-    else:       # multilink: the upright free on six joints, held by five links
+    else:       # multilink: five constraints on the upright (links, upper A-arm, trailing link)
         wc = p["wheel_centre"]
-        joints = [Joint(f"{c}_upright_{a}", "slide", wc, e) for a, e in zip("xyz", np.eye(3))]
-        joints.append(Joint(f"{c}_upright_rotation", "ball", wc))
-        parts.append(side.body(f"{c}_upright", CHASSIS, lk.upright, [f"link_{k}_outer" for k in range(1, 5)],
-                               joints, [(f"link_{k}_outer", "wheel_centre") for k in range(1, 5)]
-                               + [("tie_rod_outer", "wheel_centre")], default_com=wc))
-        for k in range(1, 5):
-            links.append(_link(side, f"link_{k}", CHASSIS, f"link_{k}_inner", f"{c}_upright", f"link_{k}_outer",
-                               lk.bushings.get(f"link_{k}")))
+        outer = [k for k in ("uca_outer", "trailing_link_outer", *(f"{n}_outer" for n in MULTILINK_LINKS)) if k in p]
+        segments = [(k, "wheel_centre") for k in outer] + [("tie_rod_outer", "wheel_centre")]
+        if "trailing_link" in lk.bodies:     # a universal joint on the body (two hinges), the upright on its ball
+            axes = [side.axis(a) for a in lk.trailing_link_axes]
+            inner = p["trailing_link_inner"]
+            parts.append(side.body(f"{c}_trailing_link", CHASSIS, lk.bodies["trailing_link"],
+                                   ("trailing_link_inner", "trailing_link_outer"),
+                                   [Joint(f"{c}_trailing_link_universal_{k + 1}", "hinge", inner, a)
+                                    for k, a in enumerate(axes)],
+                                   (("trailing_link_inner", "trailing_link_outer"),)))
+            parts.append(side.body(f"{c}_upright", f"{c}_trailing_link", lk.upright, outer,
+                                   [Joint(f"{c}_trailing_link_ball", "ball", p["trailing_link_outer"])],
+                                   segments, default_com=wc))
+        else:                                # the upright free on six joints
+            joints = [Joint(f"{c}_upright_{a}", "slide", wc, e) for a, e in zip("xyz", np.eye(3))]
+            joints.append(Joint(f"{c}_upright_rotation", "ball", wc))
+            parts.append(side.body(f"{c}_upright", CHASSIS, lk.upright, outer, joints, segments, default_com=wc))
+        if "uca" in lk.bodies:               # the upper A-arm: revolute on the body, ball on the upright
+            parts.append(_arm(side, "uca", "uca_front", "uca_rear", "uca_outer", lk.bodies["uca"], bushings))
+            closures.append(Closure(f"{c}_upper_ball", f"{c}_upright", f"{c}_uca", p["uca_outer"],
+                                    tuple(k for k in ("uca_outer", "uca_front", "uca_rear", "trailing_link_inner",
+                                                      "trailing_link_outer") if k in p)))
+        for name in MULTILINK_LINKS:
+            if f"{name}_inner" in p:
+                links.append(_link(side, name, CHASSIS, f"{name}_inner", f"{c}_upright", f"{name}_outer",
+                                   lk.bushings.get(name)))
         elements = _elements(side, lk, "upright")
     links.append(_link(side, "tie_rod", tie_inboard, "tie_rod_inner", f"{c}_upright", "tie_rod_outer",
                        lk.bushings.get("tie_rod")))
@@ -344,7 +368,7 @@ def _twist_beam(sides, bushings):
     beam = lk.bodies["beam"]
     com = left.at(beam.centre) if beam.centre is not None else 0.5 * (pl + pr)
     com[1] = 0.0
-    inertia = np.diag(beam.inertia) if beam.inertia is not None else _point_inertia(beam.mass, com, [pl, pr])
+    inertia = beam.tensor() if beam.inertia is not None else _point_inertia(beam.mass, com, [pl, pr])
     parts = [Part(f"{axle}_beam", CHASSIS, com, beam.mass, inertia, joints, [(pl, pr)])]
     for s in sides:
         sc = s.p["shear_centre"].copy()
@@ -370,7 +394,7 @@ def _solid_axle(sides, bushings):
     com[1] = 0.0
     joints = [Joint(f"{axle}_axle_{a}", "slide", com, e) for a, e in zip("xyz", np.eye(3))]
     joints.append(Joint(f"{axle}_axle_rotation", "ball", com))
-    inertia = np.diag(body.inertia) if body.inertia is not None else _point_inertia(body.mass, com, [wl, wr])
+    inertia = body.tensor() if body.inertia is not None else _point_inertia(body.mass, com, [wl, wr])
     parts = [Part(f"{axle}_axle", CHASSIS, com, body.mass, inertia, joints, [(wl, wr)])]
     links = []
     for s in sides:     # the wheel carriers: fixed to the axle (no joints)
