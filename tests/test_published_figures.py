@@ -14,14 +14,19 @@ from vtr_env.vehicles.spec import FIGURES
 
 @pytest.mark.parametrize("name", vehicle_names())
 def test_every_vehicle_lists_every_figure_with_its_source(name):
+    """A real vehicle lists every figure; a generic one (no real car's figures apply) lists none
+    and says so in sources.published."""
     spec = get_vehicle(name)
+    if not spec.published:
+        assert spec.sources.get("published", "").startswith("none: "), f"{name}: no [published] table and no reason"
+        return
     assert set(spec.published) == set(FIGURES), f"{name}: figures missing: {set(FIGURES) - set(spec.published)}"
     for fig in spec.published.values():
         assert fig.source and (fig.unmatched or fig.value is not None or fig.low is not None)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", vehicle_names())
+@pytest.mark.parametrize("name", [n for n in vehicle_names() if get_vehicle(n).published])
 def test_published_figures(name):
     spec = get_vehicle(name)
     rows = compare(spec, measure_figures(spec, [k for k, f in spec.published.items() if not f.unmatched]))
