@@ -15,7 +15,7 @@ from vtr_env.vehicles import get_vehicle
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("vehicle", ["hmmwv", "e90"])
+@pytest.mark.parametrize("vehicle", ["hmmwv", "e90", "chrono_sedan"])
 def test_linkage_and_fitted_kc_table_give_the_same_iso4138_and_iso7401_metrics(vehicle):
     """ISO 7401 step steer (80 km/h, 4 m/s^2) and ISO 4138 constant speed (ramp to 4 m/s^2).
     Neither car has bushings, so the two models differ only by what the table leaves out: the

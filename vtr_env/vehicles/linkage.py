@@ -252,14 +252,14 @@ class Linkage(_Strict):
             needed += [p for p in ARB_POINTS if p not in self.points]
         if needed:
             raise ValueError(f"points: the {self.template} template needs {', '.join(needed)}")
-        if self.template == "multilink":
-            self._check_multilink()
         for a, b in t["parts"] + ((("arb_pivot", "arb_arm_end"), ("arb_arm_end", "arb_link_lower"))
                                   if self.anti_roll_bar else ()):
             if a in self.points and b in self.points:
                 d = math.dist(self.points[a], self.points[b])
                 if d < COINCIDENT:
                     raise ValueError(f"points: {a} and {b} coincide ({d * 1e3:.2f} mm apart)")
+        if self.template == "multilink":
+            self._check_multilink()
         optional_bodies = t.get("optional_bodies", {})
         missing = [b for b in t["bodies"] if b not in self.bodies]
         missing += [b for b, pts in optional_bodies.items() if pts[0] in self.points and b not in self.bodies]
