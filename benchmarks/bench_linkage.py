@@ -2,7 +2,7 @@
 the simulator with the K&C table fitted to them on the K&C rig, and the bare mj_step of the
 linkage model (no tire callback), all with the vehicle's MF tire.
 
-    python benchmarks/bench_linkage.py [--vehicle hmmwv] [--steps 10000] [--repeat 3]
+    python benchmarks/bench_linkage.py [--vehicle hmmwv] [--steps 10000] [--repeat 3] [--timestep 0.001]
 
 Prints steps/s of this process's CPU time (one core), the ratio to the linkage model's bare
 mj_step and the real-time factor at the simulator's step; best of --repeat.
@@ -26,12 +26,16 @@ def main(argv=None):
     ap.add_argument("--vehicle", default="hmmwv")
     ap.add_argument("--steps", type=int, default=10000)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--timestep", type=float, default=1e-3, help="physics step [s] (handling is converged at 2 ms: "
+                                                                  "vtr run --timestep, README)")
     ap.add_argument("--json", help="also write the figures to this file")
     a = ap.parse_args(argv)
     n = a.steps
     spec = get_vehicle(a.vehicle)
-    sims = {s: Simulator(with_suspension(spec, s), log_capacity=n * (a.repeat + 2)) for s in ("linkage", "kc-table")}
+    sims = {s: Simulator(with_suspension(spec, s), log_capacity=n * (a.repeat + 2), timestep=a.timestep)
+            for s in ("linkage", "kc-table")}
     m = mujoco.MjModel.from_xml_string(sims["linkage"].xml)
+    m.opt.timestep = a.timestep
     d = mujoco.MjData(m)
 
     def run_sim(s):
