@@ -1,7 +1,7 @@
 """Step rates of the rigid-ring tire in one run: the simulator with rings on all four wheels, the
 bare mj_step of the same ring model, and the simulator with the plain MF tire (the same file).
 
-    python benchmarks/bench_ring.py [--vehicle sedan] [--tire PacejkaBook_Defaults.tir] [--steps 20000]
+    python benchmarks/bench_ring.py [--vehicle sedan] [--tire PacejkaBook_Defaults.tir] [--steps 20000] [--timestep 0.001]
 
 The ring runs at the simulator's 1 ms step (the step it needs: its free-decay frequencies on a
 fixed rim are within 0.3 % of the file's there, the gyroscopic correction keeps it stable to
@@ -31,14 +31,16 @@ def main(argv=None):
     ap.add_argument("--tire", default="PacejkaBook_Defaults.tir")
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--timestep", type=float, default=1e-3, help="physics step [s]")
     ap.add_argument("--json", help="also write the figures to this file")
     a = ap.parse_args(argv)
     n = a.steps
     sims, bare = {}, {}
     for dyn in ("rigid-ring", "plain"):
         spec = override(get_vehicle(a.vehicle), {"tire": {"model": "mf", "file": str(TIRES / a.tire), "dynamics": dyn}})
-        sims[dyn] = Simulator(spec, log_capacity=n * (a.repeat + 2))
+        sims[dyn] = Simulator(spec, log_capacity=n * (a.repeat + 2), timestep=a.timestep)
         m = mujoco.MjModel.from_xml_string(sims[dyn].xml)
+        m.opt.timestep = a.timestep
         bare[dyn] = (m, mujoco.MjData(m))
 
     def run_sim(dyn):
