@@ -18,7 +18,8 @@ from vtr_env.vehicles import get_vehicle, override
 
 DATA = Path(__file__).parent / "data" / "tires"
 BOOK = DATA / "PacejkaBook_Defaults.tir"      # 205/60R15, [STRUCTURAL] consistent with its ring
-STEP = 1e-3                                   # the simulator's step, which the ring needs
+STEP = 1e-3                                   # the simulator's default step
+RING_STEP = 2e-3                              # a larger step: the belt's free decay still exact
 
 
 def ring_vehicle(dynamics="rigid-ring", **tire):
@@ -82,29 +83,57 @@ def test_residual_stiffness_puts_the_sidewall_in_series_with_the_overall_stiffne
 # ---------------------------------------------------------------------------------------
 # the belt on a fixed rim, in the simulator at its step
 # ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("step", [STEP, RING_STEP])
 @pytest.mark.parametrize("joint, freq, damp", [("belt_x", "FREQ_LONG", "DAMP_LONG"), ("belt_z", "FREQ_LONG", "DAMP_LONG"),
                                                ("belt_y", "FREQ_LAT", "DAMP_LAT"), ("belt_camber", "FREQ_YAW", "DAMP_YAW"),
                                                ("belt_yaw", "FREQ_YAW", "DAMP_YAW"), ("windup", "FREQ_WINDUP", "DAMP_WINDUP")])
-def test_free_decay_on_a_fixed_rim_gives_the_files_frequency_and_damping(joint, freq, damp):
+def test_free_decay_on_a_fixed_rim_gives_the_files_frequency_and_damping(joint, freq, damp, step):
     """Kick one belt coordinate, fit the decay: the undamped frequency within 2 % of FREQ_* (the
-    stated requirement; measured within 0.3 % at 1 ms) and the damping ratio within 0.002 of DAMP_*."""
+    stated requirement; the modes matched to the step give it within 0.01 % at 1 and 2 ms, where
+    the continuous ones were 0.3 % and 2.6 % off) and the damping ratio within 0.002 of DAMP_*."""
     g = read_tir(BOOK).params
-    sim = fixed_rim(BOOK, timestep=STEP)
+    sim = fixed_rim(BOOK, timestep=step)
     m = sim.model
     moved = "belt_spin" if joint == "windup" else joint
     sim.data.qvel[m.jnt_dofadr[m.joint(f"fl_{moved}").id]] = 0.01
-    sim.step(300)
+    sim.step(round(0.3 / step))
     rec = sim.recording()
     q = rec[f"q.fl_{moved}"] - (rec["q.fl_spin"] if joint == "windup" else 0.0)
     (f, zeta), = free_decay_modes(rec.time, q)
-    assert f == pytest.approx(g[freq], rel=0.005)
-    assert zeta == pytest.approx(g[damp], abs=0.002)
+    assert f == pytest.approx(g[freq], rel=0.001)
+    assert zeta == pytest.approx(g[damp], abs=0.0005)
+
+
+@pytest.mark.parametrize("step", [1e-4, STEP, RING_STEP, 2.5e-3])
+def test_matched_modes_put_the_discrete_poles_on_the_continuous_ones(step):
+    """RingParameters.for_step: the one-mode step v' = (m v - h k q)/(m + h c), q' = q + h v' with
+    the matched k and c has the poles exp(s h) of the file's mode s = -zeta w +- i w sqrt(1 - zeta^2),
+    for every mode (closed form, independent of the simulator); the continuous k and c do not."""
+    r = ring_parameters(read_tir(BOOK))
+    rs = r.for_step(step)
+    for name, inertia in (("long", r.mass), ("lat", r.mass), ("yaw", r.ixx), ("windup", r.iyy)):
+        w, zeta = 2 * math.pi * getattr(r, f"freq_{name}"), getattr(r, f"damp_{name}")
+        s = complex(-zeta * w, w * math.sqrt(1 - zeta ** 2))
+
+        def poles(ring):
+            k = inertia * (2 * math.pi * getattr(ring, f"freq_{name}")) ** 2
+            c = ring.damping(k, inertia, getattr(ring, f"damp_{name}"))
+            mc = inertia + step * c
+            a = np.array([[1 - step ** 2 * k / mc, step * inertia / mc], [-step * k / mc, inertia / mc]])
+            return sorted(np.linalg.eigvals(a), key=lambda z: z.imag)
+        assert poles(rs)[1] == pytest.approx(np.exp(s * step), abs=1e-12)
+        if step >= STEP:
+            assert abs(poles(r)[1] - np.exp(s * step)) > 1e-4
+    assert rs.step == step and r.step == 0.0
+    with pytest.raises(ValueError, match=r"timestep 0.005 s: the rigid ring's FREQ_LONG = 80 Hz needs a step of at most"):
+        r.for_step(5e-3)
 
 
 def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring():
     """On a rim spinning at Omega the tilt (camber + i yaw) splits into forward and backward whirl:
     I_bx s^2 + (c + i I_by Omega) s + k = 0 (rigid rotor, isotropic support). The simulator at 1 ms
-    gives both within 0.5 % and their damping within 0.002."""
+    gives both within 1 % (forward 0.00 %, backward 0.54 %; the modes are matched to the step
+    without spin) and their damping within 0.002."""
     r = ring_parameters(read_tir(BOOK))
     omega = 100.0                                      # rad/s: 113 km/h on this tire
     sim = fixed_rim(BOOK, timestep=STEP, spin=omega)
@@ -118,7 +147,7 @@ def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring():
     expected = sorted((-abs(s) / (2 * math.pi) if s.imag < 0 else abs(s) / (2 * math.pi), -s.real / abs(s))
                       for s in roots)
     for (f, z), (fe, ze) in zip(measured, expected, strict=True):
-        assert f == pytest.approx(fe, rel=0.005) and z == pytest.approx(ze, abs=0.002)
+        assert f == pytest.approx(fe, rel=0.01) and z == pytest.approx(ze, abs=0.002)
     assert expected[0][0] < -55 and 0 < expected[1][0] < 45     # forward up from 50 Hz, backward down
 
 
@@ -186,7 +215,8 @@ def test_steady_cornering_spindle_loads_equal_the_plain_tires():
 
 @pytest.mark.slow
 def test_iso4138_steady_state_circle_with_the_ring_matches_the_plain_tire():
-    """ISO 4138 constant speed: gradients within 1 % of the plain MF tire's."""
+    """ISO 4138 constant speed: gradients within 1 % of the plain MF tire's. (At 2 ms the ring
+    vehicle diverges at the circle's limit, a wheel's belt tilting away: the ring runs at 1 ms.)"""
     from vtr_env.scenarios import SteadyStateCircle
     m = {dyn: SteadyStateCircle().run(Simulator(ring_vehicle(dyn))).metrics for dyn in ("plain", "rigid-ring")}
     for key in ("understeer_gradient_deg_per_g", "steering_wheel_angle_gradient_deg_per_g",

@@ -533,20 +533,21 @@ def road_query(road, x, y):
 
 
 @nb.njit(cache=True)
-def heights_on_line(road, x, y, ex, ey, s0, ds, out):
-    """Road heights [m] at the points (x, y) + (s0 + i ds) (ex, ey), i = 0 .. len(out) - 1, into
+def heights_on_line(road, ox, oy, ex, ey, k0, ds, out):
+    """Road heights [m] at the points (ox, oy) + (k0 + i) ds (ex, ey), i = 0 .. len(out) - 1, into
     ``out``: one call for a row of samples (the enveloping cams'), without the normals and friction
-    of ``road_query`` and its per-call cost."""
+    of ``road_query`` and its per-call cost. A sample's position is a whole multiple of ds from the
+    line's origin, the same to the last bit whichever part of the line is asked for."""
     kind = int(road[0])
     if kind == PLANE:
         h0, gx, gy = road[1], road[2], road[3]
         for i in range(out.shape[0]):
-            s = s0 + i * ds
-            out[i] = h0 + gx * (x + s * ex) + gy * (y + s * ey)
+            s = (k0 + i) * ds
+            out[i] = h0 + gx * (ox + s * ex) + gy * (oy + s * ey)
     elif kind == SURFACE:
         for i in range(out.shape[0]):
-            s = s0 + i * ds
-            out[i] = _surface(road, x + s * ex, y + s * ey)[0]
+            s = (k0 + i) * ds
+            out[i] = _surface(road, ox + s * ex, oy + s * ey)[0]
     else:
         out[:] = 0.0
 

@@ -198,13 +198,13 @@ def contact_plane(cp, road, x, y, hx, hy, rho, t):
         sv = svv = svh = 0.0
         for j in range(n):
             v = b_c * (2.0 * j / (n - 1) - 1.0) if n > 1 else 0.0
-            xj, yj = x + v * lx, y + v * ly
+            ox, oy = x + v * lx - p * hx, y + v * ly - p * hy     # the track's heading line at s = 0
             if cp[CP_DRUM_R] > 0.0:
                 for k in range(m):
-                    r = (k_lo + k) * dx - p
-                    heights[k] = road_point(road, cp, xj + r * hx, yj + r * hy, t)[0]
+                    r = (k_lo + k) * dx
+                    heights[k] = road_point(road, cp, ox + r * hx, oy + r * hy, t)[0]
             else:
-                heights_on_line(road, xj, yj, hx, hy, k_lo * dx - p, dx, heights)
+                heights_on_line(road, ox, oy, hx, hy, k_lo, dx, heights)
             zf, zr = _highest(heights, front), _highest(heights, rear)
             hj = 0.5 * (zf + zr)
             h += hj

@@ -329,7 +329,7 @@ def _gyro_correction(cii, cfi, qpos, qvel, qfrc_applied):
     I_bx z'' + (c + i L) z' + k z = 0, L = I_by Omega), taking the gyroscopic term at the step's
     mid velocity instead, z'_mid - z' ~ -(dt / 2 I_bx)(k z + (c + i L) z'), adds the moment
         i L (dt / 2 I_bx) (k z + (c + i L) z'):
-    both whirl modes then keep their frequency and damping (within 0.3 % and 0.001 at 100 rad/s,
+    both whirl modes then keep their frequency and damping (within 0.6 % and 0.001 at 100 rad/s,
     1 ms; a test); it vanishes with the time step."""
     tv, tq = cii[CI_BELT_TILT_V], cii[CI_BELT_TILT_Q]
     lam = cfi[CF_BELT_IYY] * qvel[cii[CI_BELT_SPIN_V]]

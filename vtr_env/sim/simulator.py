@@ -56,7 +56,11 @@ class Simulator:
             from ..model.linkages import linkage_spec
             self.spec = linkage_spec(self.spec)
         self.kind = model
+        if not 1e-5 <= timestep <= 0.01:
+            raise ValueError(f"timestep {timestep} s is outside 1e-5 .. 0.01 s")
         self.tire = tire if tire is not None else make_tire(self.spec.tire)
+        if getattr(self.tire, "ring", None) is not None:     # the belt's modes matched to the step
+            self.tire = self.tire.for_step(timestep)
         if isinstance(road, str):        # the --road forms: "flat:surface=porous-asphalt:water=2mm", "iso:C", ...
             from ..road.select import road_from_text
             road = road_from_text(road)
@@ -69,8 +73,6 @@ class Simulator:
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         if field is not None:
             self.model.hfield_data[:] = field[1]
-        if not 1e-5 <= timestep <= 0.01:
-            raise ValueError(f"timestep {timestep} s is outside 1e-5 .. 0.01 s")
         self.model.opt.timestep = timestep
         self.data = mujoco.MjData(self.model)
         self.native = (self.tire.model_id is not None) if native is None else native

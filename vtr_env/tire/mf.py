@@ -111,6 +111,7 @@ is replaced by DAMP_VLOW's.
 """
 from __future__ import annotations
 
+import copy
 import math
 import warnings
 from enum import IntEnum
@@ -680,6 +681,12 @@ def use_mode(tir: TirFile) -> tuple[int, int, int, bool]:
     return digits[0], digits[1], digits[2], value < 0
 
 
+def _set_ring(p, ring):
+    """The rigid ring's entries of a parameter vector: its sidewall stiffnesses."""
+    p[P.RING] = 1.0
+    p[P.K_BX], p[P.K_BTH], p[P.K_BY], p[P.K_BG] = ring.k_x, ring.k_windup, ring.k_y, ring.k_tilt
+
+
 def build_params(tir: TirFile, inflation_pressure: float | None = None, limit_slip: bool = True,
                  damping: tuple[float, float] | None = None, turn_slip: bool | None = None,
                  ring=None) -> np.ndarray:
@@ -726,8 +733,7 @@ def build_params(tir: TirFile, inflation_pressure: float | None = None, limit_sl
     if turn:
         _turn_slip_params(tir, p)
     if ring is not None:
-        p[P.RING] = 1.0
-        p[P.K_BX], p[P.K_BTH], p[P.K_BY], p[P.K_BG] = ring.k_x, ring.k_windup, ring.k_y, ring.k_tilt
+        _set_ring(p, ring)
     p[P.VERSION] = {"MF52": 52.0, "MF61": 61.0, "MF62": 62.0}[tir.version]
     p[P.FILE_SIDE] = {"LEFT": 1.0, "RIGHT": -1.0}.get(tir.side, 0.0)
     p[P.FNOMIN] = g["FNOMIN"]
@@ -947,6 +953,17 @@ class MagicFormulaTire(TireModel):
 
     def params(self) -> np.ndarray:
         return self._p
+
+    def for_step(self, h: float) -> "MagicFormulaTire":
+        """This tire as the simulator integrates it at step h [s]: a rigid ring's belt modes matched
+        to the step (vtr_env.tire.ring.RingParameters.for_step), the plain tire itself."""
+        if self.ring is None:
+            return self
+        tire = copy.copy(self)
+        tire.ring = self.ring.for_step(h)
+        tire._p = self._p.copy()
+        _set_ring(tire._p, tire.ring)
+        return tire
 
     def ring_modes(self, fz: float) -> dict[str, float]:
         """The rigid ring's natural frequencies [Hz] standing on the road at load fz with the rim

@@ -46,7 +46,7 @@ sets them is an error rather than a guess.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .tir import TirError, TirFile
 
@@ -73,6 +73,7 @@ class RingParameters:
     damp_residual: float         # [s]
     damp_vlow: float             # [s]
     derived: tuple[str, ...] = ()   # how missing values were obtained (one sentence each)
+    step: float = 0.0            # [s] the simulator step the modes are matched to (0: continuous; for_step)
 
     @property
     def k_x(self) -> float:
@@ -117,6 +118,41 @@ class RingParameters:
         return {"belt_x": (self.k_x, self.c_x), "belt_z": (self.k_x, self.c_x), "belt_y": (self.k_y, self.c_y),
                 "windup": (self.k_windup, self.c_windup), "belt_camber": (self.k_tilt, self.c_tilt),
                 "belt_yaw": (self.k_tilt, self.c_tilt)}
+
+
+    def for_step(self, h: float) -> "RingParameters":
+        """The ring whose modes, integrated by the simulator at step h [s], are the file's.
+
+        MuJoCo's step (implicit in the joints' damping, explicit in their stiffness) turns a belt
+        mode of inertia m, stiffness k and damping c on the fixed rim into v' = (m v - h k q)/(m + h c),
+        q' = q + h v', whose poles r exp(+-i theta) have r^2 = m/(m + h c) and
+        2 r cos(theta) = 1 + r^2 - h^2 k/(m + h c); they are not exp(s h) of the continuous mode
+        s = -zeta w +- i w sqrt(1 - zeta^2) (at 2 ms the 80 Hz mode rings 2.6 % high, its damping
+        ratio 0.0025 low). Matched poles: with r = exp(-zeta w h), theta = w sqrt(1 - zeta^2) h,
+            c/m = (r^-2 - 1)/h,   k/m = (1 + r^2 - 2 r cos(theta)) / (r^2 h^2),
+        the frequencies and damping ratios returned are those of this k and c, so that the free
+        decay in the simulator has the file's FREQ_* and DAMP_* at any step (at 1 ms the stiffness
+        changes by 0.1 %, at 2 ms by 4.4 % for 80 Hz). The residual (contact-patch) stiffnesses are
+        derived from these sidewall stiffnesses, so the tire's overall stiffnesses stay the file's."""
+        if not 0.0 < h <= 0.01:
+            raise ValueError(f"timestep {h} s is outside 0 .. 0.01 s")
+        modes = {}
+        for name in ("long", "lat", "yaw", "windup"):
+            f, zeta = getattr(self, f"freq_{name}"), getattr(self, f"damp_{name}")
+            w = 2.0 * math.pi * f
+            if w * h > MAX_MODE_STEP:
+                raise ValueError(f"timestep {h} s: the rigid ring's FREQ_{name.upper()} = {f:g} Hz needs a step of at "
+                                 f"most {MAX_MODE_STEP / w:.3g} s (omega h <= {MAX_MODE_STEP})")
+            r = math.exp(-zeta * w * h)
+            theta = w * math.sqrt(1.0 - zeta * zeta) * h
+            c_m = (1.0 / (r * r) - 1.0) / h
+            k_m = (1.0 + r * r - 2.0 * r * math.cos(theta)) / (r * r * h * h)
+            modes[f"freq_{name}"] = math.sqrt(k_m) / (2.0 * math.pi)
+            modes[f"damp_{name}"] = c_m / (2.0 * math.sqrt(k_m))
+        return replace(self, step=h, **modes)
+
+
+MAX_MODE_STEP = 1.5   # [rad] largest omega h of a belt mode at the simulator's step (explicit stiffness: < 2)
 
 
 def _positive(tir: TirFile, key: str) -> float:
