@@ -119,7 +119,6 @@ class RingParameters:
                 "windup": (self.k_windup, self.c_windup), "belt_camber": (self.k_tilt, self.c_tilt),
                 "belt_yaw": (self.k_tilt, self.c_tilt)}
 
-
     def for_step(self, h: float) -> "RingParameters":
         """The ring whose modes, integrated by the simulator at step h [s], are the file's.
 
