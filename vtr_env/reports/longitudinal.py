@@ -33,6 +33,19 @@ def _label(ax, since: str):
                       "lateral\ndisplacement [m]"), f"time {since}[s]", loc="upper right")
 
 
+def _deviations(ax, k, t, yaw_dev, lateral, mark_lateral, end=None):
+    """Yaw deviation [rad] and lateral displacement [m] against t on panels 3 and 4, their largest
+    magnitudes (within the first ``end`` samples) marked."""
+    c = colour(k)
+    ax[3].plot(t, RAD * yaw_dev, color=c)
+    i = int(np.argmax(np.abs(yaw_dev[:end])))
+    point(ax[3], t[i], RAD * yaw_dev[i], "yaw_deviation", k, f"max {RAD * abs(yaw_dev[i]):.3g} deg")
+    ax[4].plot(t, lateral, color=c)
+    if mark_lateral:
+        i = int(np.argmax(np.abs(lateral[:end])))
+        point(ax[4], t[i], lateral[i], "lateral_deviation", k, f"max {q(abs(lateral[i]), 'm')}")
+
+
 def _surface(ax, run):
     if run.param("surface") == "mu-jump":
         ax.axvline(run.param("jump_distance"), color="k", lw=0.8, ls="-.",
@@ -64,14 +77,7 @@ def braking(page, runs):
         stop = int(np.argmax(v < 0.1)) + 1 if np.any(v < 0.1) else len(v)     # up to the standstill
         yaw, r = rec["yaw"][sel][:stop], rec["yaw_rate"][sel][:stop]
         dev = yaw - (yaw[0] + r[0] * t[:stop])               # from the yaw the unbraked turn would have
-        ax[3].plot(t[:stop], RAD * dev, color=c)
-        i = int(np.argmax(np.abs(dev)))
-        point(ax[3], t[i], RAD * dev[i], "yaw_deviation", k, f"max {RAD * abs(dev[i]):.3g} deg")
-        lat = rec["y"][sel][:stop] - rec["y"][sel][0]
-        ax[4].plot(t[:stop], lat, color=c)
-        if "lateral_deviation" in m:
-            i = int(np.argmax(np.abs(lat)))
-            point(ax[4], t[i], lat[i], "lateral_deviation", k, f"max {q(abs(lat[i]), 'm')}")
+        _deviations(ax, k, t[:stop], dev, rec["y"][sel][:stop] - rec["y"][sel][0], "lateral_deviation" in m)
         _surface(ax[0], run)
     _label(ax, "from brake application ")
     page.heading("Braking")
@@ -102,14 +108,7 @@ def acceleration(page, runs):
         if rolling.any():
             i, j = np.unravel_index(int(np.argmax(np.where(rolling[:, None], slip, -np.inf))), slip.shape)
             point(ax[2], t[i], slip[i, j], "peak_drive_slip", k, f"peak {slip[i, j]:.3g} ({rec.meta['corners'][j]})")
-        dev = rec["yaw"] - rec["yaw"][0]
-        ax[3].plot(t, RAD * dev, color=c)
-        i = int(np.argmax(np.abs(dev[:end])))
-        point(ax[3], t[i], RAD * dev[i], "yaw_deviation", k, f"max {RAD * abs(dev[i]):.3g} deg")
-        lat = rec["y"] - rec["y"][0]
-        ax[4].plot(t, lat, color=c)
-        i = int(np.argmax(np.abs(lat[:end])))
-        point(ax[4], t[i], lat[i], "lateral_deviation", k, f"max {q(abs(lat[i]), 'm')}")
+        _deviations(ax, k, t, rec["yaw"] - rec["yaw"][0], rec["y"] - rec["y"][0], True, end)
         _surface(ax[0], run)
     _label(ax, "")
     page.heading("Acceleration")

@@ -44,6 +44,23 @@ def _surface_text(run) -> str:
     return f"`{run.label}`: {text}"
 
 
+def _friction_figure(page, runs, abscissa, xlabel, caption, mark=None):
+    """The friction factor per wheel of every run against ``abscissa(run)`` -> (x, selected
+    samples), the dry levels, ``mark(ax, run, k)`` and the surface's description per run."""
+    fig, ax = figure(1, height=2.6)
+    for k, run in enumerate(runs):
+        x, sel = abscissa(run)
+        _friction(ax[0], run, k, x, sel)
+        _dry_levels(ax[0], run, k)
+        if mark is not None:
+            mark(ax[0], run, k)
+        page.text(_surface_text(run) + ".")
+    ax[0].set_xlabel(xlabel)
+    ax[0].set_ylabel(MU_LABEL)
+    legend(ax[0], ncol=3)
+    page.figure("surface_friction", fig, caption)
+
+
 def _dry_levels(ax, run, k):
     """The surfaces' dry friction factors mu_patch (the level a wet road's W(S) H(V) scales)."""
     for name, key in (("dry_friction", "surface"), ("right_dry_friction", "right_surface")):
@@ -59,17 +76,13 @@ def surface_braking(page, runs):
     levels."""
     braking(page, [replace(run, scenario=run.scenario._braking()) for run in runs])
     page.heading("Road friction")
-    fig, ax = figure(1, height=2.6)
-    for k, run in enumerate(runs):
+
+    def against_time(run):
         sel = run.rec.time >= run.scenario._braking().brake_onset - 1e-9
-        _friction(ax[0], run, k, run.rec.time[sel] - run.rec.time[sel][0], sel)
-        _dry_levels(ax[0], run, k)
-        page.text(_surface_text(run) + ".")
-    ax[0].set_xlabel("time from brake application [s]")
-    ax[0].set_ylabel(MU_LABEL)
-    legend(ax[0], ncol=3)
-    page.figure("surface_friction", fig, "the road's friction factor at each tire (1: the tire's test surface, dry); "
-                "a water film lowers it with the slip speed and the forward speed (vtr_env.road.grip)")
+        return run.rec.time[sel] - run.rec.time[sel][0], sel
+    _friction_figure(page, runs, against_time, "time from brake application [s]",
+                     "the road's friction factor at each tire (1: the tire's test surface, dry); a water film "
+                     "lowers it with the slip speed and the forward speed (vtr_env.road.grip)")
 
 
 def wet_steady_state(page, runs):
@@ -77,20 +90,18 @@ def wet_steady_state(page, runs):
     lateral acceleration with the maximum lateral acceleration marked."""
     steady_state(page, runs)
     page.heading("Road friction on the wet circle")
-    fig, ax = figure(1, height=2.6)
-    for k, run in enumerate(runs):
+
+    def against_ay(run):
         sel = run.rec.time > run.param("settle_time")
-        _friction(ax[0], run, k, np.abs(run.rec["ay"][sel]), sel)
-        _dry_levels(ax[0], run, k)
+        return np.abs(run.rec["ay"][sel]), sel
+
+    def mark(ax, run, k):
         if "max_lateral_acceleration" in run.metrics:
             a = run.metrics["max_lateral_acceleration"]
-            vline(ax[0], a, "max_lateral_acceleration", k, f"max lateral acceleration {a:.4g} m/s^2", style="--")
-        page.text(_surface_text(run) + ".")
-    ax[0].set_xlabel("|lateral acceleration| [m/s^2]")
-    ax[0].set_ylabel(MU_LABEL)
-    legend(ax[0], ncol=3)
-    page.figure("surface_friction", fig, "the road's friction factor at each tire over the ramp: the wet road's "
-                "W(S) falls as the tires' slip speed grows with the lateral acceleration")
+            vline(ax, a, "max_lateral_acceleration", k, f"max lateral acceleration {a:.4g} m/s^2", style="--")
+    _friction_figure(page, runs, against_ay, "|lateral acceleration| [m/s^2]",
+                     "the road's friction factor at each tire over the ramp: the wet road's W(S) falls as the "
+                     "tires' slip speed grows with the lateral acceleration", mark)
 
 
 def hydroplaning(page, runs):
