@@ -12,7 +12,7 @@ from vtr_env.sim import kernel as K
 from vtr_env.scenarios.tire_rig import fixed_rim, free_decay_modes
 from vtr_env.tire.mf import MagicFormulaTire, loaded_radius, ring_residual
 from vtr_env.tire.rig import steady_state
-from vtr_env.tire.ring import ring_parameters
+from vtr_env.tire.ring import ring_parameters, step_mode
 from vtr_env.tire.tir import TirError, read_tir
 from vtr_env.vehicles import get_vehicle, override
 
@@ -125,21 +125,30 @@ def test_matched_modes_put_the_discrete_poles_on_the_continuous_ones(step):
         if step >= STEP:
             assert abs(poles(r)[1] - np.exp(s * step)) > 1e-4
     assert rs.step == step and r.step == 0.0
+    # the inverse: the continuous mode of the matched joint at this step is the file's
+    for inertia, k, c, k0, c0 in ((r.ixx, rs.k_tilt, rs.c_tilt, r.k_tilt, r.c_tilt),
+                                  (r.mass, rs.k_x, rs.c_x, r.k_x, r.c_x)):
+        assert step_mode(inertia, k, c, step) == pytest.approx((k0, c0), rel=1e-9)
+    with pytest.raises(ValueError, match="has no oscillating discrete mode"):
+        step_mode(1.0, 1e6, 1e5, step)
     with pytest.raises(ValueError, match=r"timestep 0.005 s: the rigid ring's FREQ_LONG = 80 Hz needs a step of at most"):
         r.for_step(5e-3)
 
 
-def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring():
+@pytest.mark.parametrize("step", [STEP, RING_STEP])
+@pytest.mark.parametrize("omega", [100.0, 400.0])
+def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring(step, omega):
     """On a rim spinning at Omega the tilt (camber + i yaw) splits into forward and backward whirl:
-    I_bx s^2 + (c + i I_by Omega) s + k = 0 (rigid rotor, isotropic support). The simulator at 1 ms
-    gives both within 1 % (forward 0.00 %, backward 0.54 %; the modes are matched to the step
-    without spin) and their damping within 0.002."""
+    I_bx s^2 + (c + i I_by Omega) s + k = 0 (rigid rotor, isotropic support). With the gyroscopic
+    step correction the simulator's poles are exp(s h) of these roots at any spin and step: both
+    whirls within 0.1 % and their damping within 0.0002 at 100 rad/s (113 km/h on this tire) and
+    400 rad/s (a wheel spinning up), 1 and 2 ms (measured: to 1e-5). Without it the step is unstable
+    above 75 rad/s at 1 ms; a first-order (mid-velocity) correction is unstable at 400 rad/s, 2 ms."""
     r = ring_parameters(read_tir(BOOK))
-    omega = 100.0                                      # rad/s: 113 km/h on this tire
-    sim = fixed_rim(BOOK, timestep=STEP, spin=omega)
+    sim = fixed_rim(BOOK, timestep=step, spin=omega)
     m = sim.model
     sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_camber").id]] = 0.01
-    sim.step(300)
+    sim.step(round(0.3 / step))
     rec = sim.recording()
     measured = free_decay_modes(rec.time, rec["q.fl_belt_camber"] + 1j * rec["q.fl_belt_yaw"])
     roots = np.roots([r.ixx, r.c_tilt + 1j * r.iyy * omega, r.k_tilt])
@@ -147,18 +156,20 @@ def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring():
     expected = sorted((-abs(s) / (2 * math.pi) if s.imag < 0 else abs(s) / (2 * math.pi), -s.real / abs(s))
                       for s in roots)
     for (f, z), (fe, ze) in zip(measured, expected, strict=True):
-        assert f == pytest.approx(fe, rel=0.01) and z == pytest.approx(ze, abs=0.002)
+        assert f == pytest.approx(fe, rel=0.001) and z == pytest.approx(ze, abs=0.0002)
     assert expected[0][0] < -55 and 0 < expected[1][0] < 45     # forward up from 50 Hz, backward down
 
 
-def test_the_ring_stays_stable_at_high_spin():
-    """A kicked belt on a car at 75 m/s (Omega = 250 rad/s) decays at the simulator's 1 ms step."""
-    sim = Simulator(ring_vehicle(), timestep=STEP)
+@pytest.mark.parametrize("step", [STEP, RING_STEP])
+def test_the_ring_stays_stable_at_high_spin(step):
+    """A kicked belt on a car at 75 m/s (Omega = 250 rad/s) decays at 1 and 2 ms."""
+    sim = Simulator(ring_vehicle(), timestep=step)
     sim.reset(speed=75.0)
     sim.data.qvel[sim.model.jnt_dofadr[sim.model.joint("fl_belt_camber").id]] = 2.0
-    sim.step(1000)
+    sim.step(round(1.0 / step))
     tilt = sim.recording()["q.fl_belt_camber"]
-    assert np.abs(tilt[-300:]).max() < 0.05 * np.abs(tilt[:100]).max()
+    n = round(0.1 / step)
+    assert np.abs(tilt[-3 * n:]).max() < 0.05 * np.abs(tilt[:n]).max()
 
 
 # ---------------------------------------------------------------------------------------
@@ -214,28 +225,34 @@ def test_steady_cornering_spindle_loads_equal_the_plain_tires():
 
 
 @pytest.mark.slow
-def test_iso4138_steady_state_circle_with_the_ring_matches_the_plain_tire():
-    """ISO 4138 constant speed: gradients within 1 % of the plain MF tire's. (At 2 ms the ring
-    vehicle diverges at the circle's limit, a wheel's belt tilting away: the ring runs at 1 ms.)"""
+@pytest.mark.parametrize("step", [STEP, RING_STEP])
+def test_iso4138_steady_state_circle_with_the_ring_matches_the_plain_tire(step):
+    """ISO 4138 constant speed: the ring tire's gradients at 1 and 2 ms within 1 % of the plain MF
+    tire's (at 1 ms; measured within 0.2 %); to the limit, where the unloaded inner rear wheel spins
+    up to 290 rad/s (the belt's whirl stays stable: the gyroscopic step correction)."""
     from vtr_env.scenarios import SteadyStateCircle
-    m = {dyn: SteadyStateCircle().run(Simulator(ring_vehicle(dyn))).metrics for dyn in ("plain", "rigid-ring")}
+    plain = SteadyStateCircle().run(Simulator(ring_vehicle("plain"))).metrics
+    ring = SteadyStateCircle().run(Simulator(ring_vehicle(), timestep=step)).metrics
     for key in ("understeer_gradient_deg_per_g", "steering_wheel_angle_gradient_deg_per_g",
-                "sideslip_gradient_deg_per_g", "roll_gradient_deg_per_g"):
-        assert m["rigid-ring"][key] == pytest.approx(m["plain"][key], rel=0.01)
+                "sideslip_gradient_deg_per_g", "roll_gradient_deg_per_g", "max_lateral_acceleration"):
+        assert ring[key] == pytest.approx(plain[key], rel=0.01)
 
 
 @pytest.mark.slow
-def test_iso7401_step_steer_with_the_ring_matches_the_plain_tire():
-    """ISO 7401 step steer: steady-state values within 1 %, response times within 5 % of the plain
-    MF tire's (the ring's contact patch plus sidewall relax like the plain tire's K/C)."""
+@pytest.mark.parametrize("step", [STEP, RING_STEP])
+def test_iso7401_step_steer_with_the_ring_matches_the_plain_tire(step):
+    """ISO 7401 step steer: the ring tire's steady-state values at 1 and 2 ms within 1 %, response
+    times within 5 % of the plain MF tire's at 1 ms (the ring's contact patch plus sidewall relax
+    like the plain tire's K/C)."""
     from vtr_env.scenarios import StepSteer
-    m = {dyn: StepSteer().run(Simulator(ring_vehicle(dyn))).metrics for dyn in ("plain", "rigid-ring")}
+    plain = StepSteer().run(Simulator(ring_vehicle("plain"))).metrics
+    ring = StepSteer().run(Simulator(ring_vehicle(), timestep=step)).metrics
     for key in ("yaw_rate_steady_state", "lateral_acceleration_steady_state", "yaw_rate_gain",
                 "lateral_acceleration_gain"):
-        assert m["rigid-ring"][key] == pytest.approx(m["plain"][key], rel=0.01)
+        assert ring[key] == pytest.approx(plain[key], rel=0.01)
     for key in ("yaw_rate_response_time", "lateral_acceleration_response_time", "yaw_rate_peak_response_time",
                 "lateral_acceleration_peak_response_time"):
-        assert m["rigid-ring"][key] == pytest.approx(m["plain"][key], rel=0.05)
+        assert ring[key] == pytest.approx(plain[key], rel=0.05)
 
 
 # ---------------------------------------------------------------------------------------

@@ -34,6 +34,7 @@ rolling-radius slip of a tire over a cleat.
 """
 from __future__ import annotations
 
+import cmath
 import math
 
 import numba as nb
@@ -58,15 +59,16 @@ N_CI = 15
 # parameter row (vtr_env.sim.contact, N_CP entries from CF_CONTACT), the tire's vertical law
 # (CF_KZ1 ... CF_QFCY: TireModel.vertical_law), and the rigid ring's vertical sidewall stiffness
 # (0 without a ring), residual damping fractions DAMP_RESIDUAL, DAMP_VLOW [s] below VXLOW, and
-# for the gyroscopic step correction (``load_stage``) dt / (2 I_bx) [s/(kg m^2)],
-# the belt's polar inertia I_by [kg m^2] and its tilt stiffness [N m/rad] and damping [N m s/rad]
+# for the gyroscopic step correction (``_gyro_correction``) the step h [s], the belt's inertias I_bx,
+# I_by [kg m^2], its tilt joints' stiffness [N m/rad] and damping [N m s/rad] and those of the
+# continuous mode their step reproduces (vtr_env.tire.ring.step_mode)
 (CF_PRELOAD, CF_BUMP_CLEAR, CF_BUMP_K, CF_REB_CLEAR, CF_REB_K, CF_ARB, CF_DRIVE_SHARE, CF_R0, CF_KZ,
  CF_CZ) = range(10)
 CF_CONTACT = 10
 (CF_KZ1, CF_KZ2, CF_KZV, CF_RE_D, CF_RE_B, CF_RE_F, CF_FZ0, CF_R_GROWTH, CF_QFCX, CF_QFCY,
- CF_RING_KZ, CF_DAMP_RES, CF_DAMP_VLOW, CF_VXLOW, CF_GYRO, CF_BELT_IYY, CF_TILT_K,
- CF_TILT_C, CF_HYDROPLANING) = range(CF_CONTACT + N_CP, CF_CONTACT + N_CP + 19)
-N_CF = CF_CONTACT + N_CP + 19   # CF_HYDROPLANING: the tire's hydroplaning constant (road.grip.tire_constant)
+ CF_RING_KZ, CF_DAMP_RES, CF_DAMP_VLOW, CF_VXLOW, CF_RING_STEP, CF_BELT_IXX, CF_BELT_IYY, CF_TILT_K,
+ CF_TILT_C, CF_TILT_K0, CF_TILT_C0, CF_HYDROPLANING) = range(CF_CONTACT + N_CP, CF_CONTACT + N_CP + 22)
+N_CF = CF_CONTACT + N_CP + 22   # CF_HYDROPLANING: the tire's hydroplaning constant (road.grip.tire_constant)
 # vehicle integer parameters
 VI_CHASSIS, VI_ROOT, VI_NGEARS, VI_NSRC, VI_TIRE_MODEL = range(5)
 N_VI = 5
@@ -322,24 +324,41 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
 
 
 @nb.njit(cache=True, inline="always")
-def _gyro_correction(cii, cfi, qpos, qvel, qfrc_applied):
+def _gyro_correction(cii, cfi, xmat, qpos, qvel, qfrc_applied, xfrc_applied):
     """MuJoCo integrates the spinning belt's gyroscopic moment on its tilt (camber, yaw) explicitly,
-    which excites the forward whirl and over-damps the backward one, and is unstable above about
-    45 m/s at 1 ms. In the complex tilt coordinate z = camber + i yaw (the belt's equation
-    I_bx z'' + (c + i L) z' + k z = 0, L = I_by Omega), taking the gyroscopic term at the step's
-    mid velocity instead, z'_mid - z' ~ -(dt / 2 I_bx)(k z + (c + i L) z'), adds the moment
-        i L (dt / 2 I_bx) (k z + (c + i L) z'):
-    both whirl modes then keep their frequency and damping (within 0.6 % and 0.001 at 100 rad/s,
-    1 ms; a test); it vanishes with the time step."""
-    tv, tq = cii[CI_BELT_TILT_V], cii[CI_BELT_TILT_Q]
+    which excites the forward whirl: unstable above a spin of 75 rad/s at 1 ms (24 m/s on a 0.31 m
+    tire), 45 rad/s at 2 ms. In the complex tilt coordinate z = camber + i yaw the belt is
+        I_bx z'' + (c0 + i L) z' + k0 z = T,   L = I_by Omega,
+    T the tire's moment on the two hinges, k0 and c0 the continuous mode of the joints' k and c at
+    step h (vtr_env.tire.ring.step_mode: the file's with the matched ring). MuJoCo's step, implicit
+    in c, is (I_bx + h c)(v' - v) = h (T - k z - (c + i L) v + D), z' = z + h v'; with the moment
+        D = alpha (z - T/k) + beta v,
+        alpha = k + (I_bx + h c)(e1 + e2 - 1 - e1 e2) / h^2,  beta = c + i L - (I_bx + h c)(1 - e1 e2) / h,
+    e1, e2 = exp(s h) of the roots s of I_bx s^2 + (c0 + i L) s + k0, the step's poles are exactly
+    e1 and e2 at any spin: both whirl modes keep the gyroscopic ring's frequency and damping (a
+    test), stable at any spin; the static deflection stays T/k. D vanishes without spin."""
+    tv, tq, bb = cii[CI_BELT_TILT_V], cii[CI_BELT_TILT_Q], cii[CI_BELT]
+    h, ixx, k, c = cfi[CF_RING_STEP], cfi[CF_BELT_IXX], cfi[CF_TILT_K], cfi[CF_TILT_C]
     lam = cfi[CF_BELT_IYY] * qvel[cii[CI_BELT_SPIN_V]]
-    a = cfi[CF_GYRO] * lam
-    k, c = cfi[CF_TILT_K], cfi[CF_TILT_C]
-    wx, wz = qvel[tv], qvel[tv + 1]
-    ux = k * qpos[tq] + c * wx - lam * wz
-    uz = k * qpos[tq + 1] + c * wz + lam * wx
-    qfrc_applied[tv] = -a * uz
-    qfrc_applied[tv + 1] = a * ux
+    b = cfi[CF_TILT_C0] + 1j * lam
+    root = cmath.sqrt(b * b - 4.0 * ixx * cfi[CF_TILT_K0])
+    e1 = cmath.exp((root - b) * (0.5 * h / ixx))
+    e2 = cmath.exp((-root - b) * (0.5 * h / ixx))
+    d = ixx + h * c
+    alpha = k + d * (e1 + e2 - 1.0 - e1 * e2) / (h * h)
+    beta = c + 1j * lam - d * (1.0 - e1 * e2) / h
+    # the hinge axes in the world from the belt's frame R = R0 R_x(camber) R_z(yaw) R_y(spin):
+    # camber axis R (cos spin cos yaw, -sin yaw, sin spin cos yaw), yaw axis R (-sin spin, 0, cos spin)
+    st, ct = math.sin(qpos[tq + 2]), math.cos(qpos[tq + 2])
+    sy, cy = math.sin(qpos[tq + 1]), math.cos(qpos[tq + 1])
+    a0, a1, a2 = ct * cy, -sy, st * cy
+    tc = ty = 0.0
+    for r in range(3):
+        tc += xfrc_applied[bb, 3 + r] * (xmat[bb, 3 * r] * a0 + xmat[bb, 3 * r + 1] * a1 + xmat[bb, 3 * r + 2] * a2)
+        ty += xfrc_applied[bb, 3 + r] * (-xmat[bb, 3 * r] * st + xmat[bb, 3 * r + 2] * ct)
+    dm = alpha * ((qpos[tq] - tc / k) + 1j * (qpos[tq + 1] - ty / k)) + beta * (qvel[tv] + 1j * qvel[tv + 1])
+    qfrc_applied[tv] = dm.real
+    qfrc_applied[tv + 1] = dm.imag
 
 
 @nb.njit(cache=True)
@@ -365,7 +384,7 @@ def load_stage(xpos, xmat, cvel, subtree_com, qpos, qvel, qacc, ctrl, qfrc_appli
         wout[i, W_FX], wout[i, W_FY] = fx, fy
         wout[i, W_MX], wout[i, W_MY], wout[i, W_MZ] = mx, my, mz
         if ci[i, CI_BELT] >= 0:
-            _gyro_correction(ci[i], cf[i], qpos, qvel, qfrc_applied)
+            _gyro_correction(ci[i], cf[i], xmat, qpos, qvel, qfrc_applied, xfrc_applied)
     # --- suspension: spring, damper, stops, anti-roll bar (force > 0 pushes the wheel down) ---
     for i in range(nc):
         if ci[i, CI_TRAVEL_Q] < 0:      # a linkage corner: its forces come from linkage_forces

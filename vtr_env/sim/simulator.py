@@ -27,6 +27,7 @@ from ..vehicles import VehicleSpec, get_vehicle
 from ..vehicles.spec import G
 from ..tire.base import MAX_STATE, N_IN, N_OUT, TireModel
 from ..tire import make_tire, mf, tire_geometry
+from ..tire.ring import step_mode
 from ..tire.tir import contact_patch
 from . import kernel as K
 from . import native as _native
@@ -211,12 +212,13 @@ class Simulator:
                                         values))
 
     def _ring_params(self, timestep: float) -> tuple:
-        """A corner's rigid-ring entries (kernel CF_RING_KZ ... CF_TILT_C); zeros without a ring."""
+        """A corner's rigid-ring entries (kernel CF_RING_KZ ... CF_TILT_C0); zeros without a ring."""
         r = self.ring
         if r is None:
-            return 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0
-        return (r.k_x, r.damp_residual, r.damp_vlow, self.tire.params()[mf.P.VXLOW], timestep / (2 * r.ixx), r.iyy,
-                r.k_tilt, r.c_tilt)
+            return 0.0, 0.0, 0.0, 1.0, timestep, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0
+        k0, c0 = step_mode(r.ixx, r.k_tilt, r.c_tilt, timestep)
+        return (r.k_x, r.damp_residual, r.damp_vlow, self.tire.params()[mf.P.VXLOW], timestep, r.ixx, r.iyy,
+                r.k_tilt, r.c_tilt, k0, c0)
 
     def _contact_params(self) -> np.ndarray:
         """The contact parameter row (vtr_env.sim.contact) of the spec's [tire.contact], for the

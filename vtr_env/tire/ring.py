@@ -151,6 +151,22 @@ class RingParameters:
         return replace(self, step=h, **modes)
 
 
+def step_mode(inertia: float, k: float, c: float, h: float) -> tuple[float, float]:
+    """(stiffness, damping) of the continuous mode whose poles exp(s h) MuJoCo's step of a joint of
+    inertia m, stiffness k and damping c has (RingParameters.for_step, inverted): with
+    r^2 = m/(m + h c) and 2 r cos(theta) = 1 + r^2 - h^2 k/(m + h c), s = (ln r +- i theta)/h, so
+    c0 = -2 m ln(r)/h and k0 = m (ln(r)^2 + theta^2)/h^2. For a mode matched by for_step these are
+    the file's; the spinning belt's gyroscopic step correction (vtr_env.sim.kernel) puts its whirl
+    poles on this mode's."""
+    d = inertia + h * c
+    r2 = inertia / d
+    cos_theta = (1.0 + r2 - h * h * k / d) / (2.0 * math.sqrt(r2))
+    if not -1.0 < cos_theta < 1.0:
+        raise ValueError(f"step_mode: k {k:g}, c {c:g} at step {h:g} s has no oscillating discrete mode")
+    ln_r, theta = 0.5 * math.log(r2), math.acos(cos_theta)
+    return inertia * (ln_r * ln_r + theta * theta) / (h * h), -2.0 * inertia * ln_r / h
+
+
 MAX_MODE_STEP = 1.5   # [rad] largest omega h of a belt mode at the simulator's step (explicit stiffness: < 2)
 
 
