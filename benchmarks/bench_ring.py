@@ -3,9 +3,10 @@ bare mj_step of the same ring model, and the simulator with the plain MF tire (t
 
     python benchmarks/bench_ring.py [--vehicle sedan] [--tire PacejkaBook_Defaults.tir] [--steps 20000] [--timestep 0.001]
 
-The ring runs at the simulator's 1 ms step (the step it needs: its free-decay frequencies on a
-fixed rim are within 0.3 % of the file's there, the gyroscopic correction keeps it stable to
-75 m/s). Bare: the same MJCF stepped with mj_step and no tire callback for its data. Prints
+The ring's step is 2 ms (--timestep 0.002; the default 1 ms is the simulator's): its belt modes on
+the road (up to 109 Hz for this file) need omega h <= 1.5, 2.2 ms; at 2 ms the free decay gives the
+file's modes within 0.01 % and ISO 4138 / ISO 7401 match the plain tire (tests/test_tire_ring.py).
+Bare: the same MJCF stepped with mj_step and no tire callback for its data. Prints
 steps/s of CPU time (one core), the ratio to the model's own bare mj_step and the real-time
 factor; best of --repeat.
 """

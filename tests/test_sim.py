@@ -120,8 +120,11 @@ def test_divergence_ends_with_an_error_and_keeps_the_log():
     sim = Simulator("sedan")
     sim.step(10)
     sim.data.qvel[8] = math.nan
-    with pytest.raises(SimulationError, match="NaN|instability"):
+    with pytest.raises(SimulationError, match="NaN|instability") as e:
         sim.step(10)
+    rec = sim.recording()      # ends at the last finite state: MuJoCo does not reset it to the start
+    assert len(rec) == 10 and np.isfinite(rec["vx"]).all() and rec.time[-1] == pytest.approx(0.009)
+    assert e.value.time == pytest.approx(0.01)
 
 
 def test_bad_controls_are_rejected():

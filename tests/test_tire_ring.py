@@ -133,6 +133,11 @@ def test_matched_modes_put_the_discrete_poles_on_the_continuous_ones(step):
         step_mode(1.0, 1e6, 1e5, step)
     with pytest.raises(ValueError, match=r"timestep 0.005 s: the rigid ring's FREQ_LONG = 80 Hz needs a step of at most"):
         r.for_step(5e-3)
+    # in the simulator the belt's modes on the road bound the step too (in-plane 2: 108.7 Hz at FNOMIN)
+    MagicFormulaTire(BOOK, dynamics="rigid-ring").for_step(RING_STEP)
+    with pytest.raises(ValueError, match=r"^timestep 0.0025 s: the rigid ring's in-plane 2 mode on the road \(108.7 Hz "
+                                         r"at FNOMIN\) needs a step of at most 0.0022 s \(omega h <= 1.5\)$"):
+        Simulator(ring_vehicle(), timestep=2.5e-3)
 
 
 @pytest.mark.parametrize("step", [STEP, RING_STEP])

@@ -178,7 +178,8 @@ def run_scenario(scenario: str, vehicle: str = "sedan", out: str | Path = "resul
     summary = {
         "scenario": scenario, "vehicle": spec.name, "error": result.error, "note": result.note,
         "metrics": result.metrics, "units": {k: units.get(k, "") for k in result.metrics},
-        "simulated_time": float(sim.time), "steps": len(result.recording),
+        "simulated_time": float(result.recording.time[-1]) if len(result.recording) else 0.0,
+        "steps": len(result.recording),
         "wall_time": {"setup": t_ready - t_start, "simulation": t_done - t_ready, "logs": t_logs - t_done},
     }
     (out / "metrics.json").write_text(json.dumps(_clean(metrics_document(summary)), indent=2))

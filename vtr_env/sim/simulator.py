@@ -75,6 +75,8 @@ class Simulator:
         if field is not None:
             self.model.hfield_data[:] = field[1]
         self.model.opt.timestep = timestep
+        # a diverging state stays as it is (the kernel stops the run at it), not reset to the start
+        self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
         self.data = mujoco.MjData(self.model)
         self.native = (self.tire.model_id is not None) if native is None else native
         if self.native and self.tire.model_id is None:
@@ -484,6 +486,13 @@ class Simulator:
     def _raise_failure(self):
         if self.vstate[K.VS_STATUS] == K.OK:
             K._fail(self.vstate, K.MUJOCO_RESET, -1)
+        # the log keeps the batch up to its first non-finite row or step back in time (a diverged or
+        # reset state)
+        n = int(self.vstate[K.VS_LOG_N])
+        rows = self.log[:n]
+        bad = np.flatnonzero(~np.isfinite(rows).all(axis=1) | (np.diff(rows[:, 0], prepend=-np.inf) <= 0))
+        if bad.size:
+            self.vstate[K.VS_LOG_N] = bad[0]
         status = int(self.vstate[K.VS_STATUS])
         text = K.STATUS_TEXT[status]
         corner = int(self.vstate[K.VS_STATUS_CORNER])

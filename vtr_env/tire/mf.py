@@ -956,9 +956,18 @@ class MagicFormulaTire(TireModel):
 
     def for_step(self, h: float) -> "MagicFormulaTire":
         """This tire as the simulator integrates it at step h [s]: a rigid ring's belt modes matched
-        to the step (vtr_env.tire.ring.RingParameters.for_step), the plain tire itself."""
+        to the step (vtr_env.tire.ring.RingParameters.for_step), the plain tire itself. The
+        step must also resolve the belt's modes standing on the road (ring_modes at FNOMIN, where
+        the residual springs stiffen them: up to 109 Hz for PacejkaBook_Defaults.tir, whose free
+        modes end at 80 Hz): omega h <= MAX_MODE_STEP, else a one-line ValueError (2 ms passes)."""
         if self.ring is None:
             return self
+        from .ring import MAX_MODE_STEP
+        name, f = max(self.ring_modes(self.tir.params["FNOMIN"]).items(), key=lambda kv: kv[1])
+        if 2.0 * math.pi * f * h > MAX_MODE_STEP:
+            raise ValueError(f"timestep {h} s: the rigid ring's {name} mode on the road ({f:.1f} Hz at FNOMIN) needs "
+                             f"a step of at most {MAX_MODE_STEP / (2.0 * math.pi * f):.3g} s "
+                             f"(omega h <= {MAX_MODE_STEP})")
         tire = copy.copy(self)
         tire.ring = self.ring.for_step(h)
         tire._p = self._p.copy()
