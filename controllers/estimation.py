@@ -7,17 +7,25 @@ from .statespace import KalmanFilter, StateSpace
 
 
 class SideslipEstimator:
-    """Vehicle sideslip angle from yaw rate and lateral acceleration (IMU) and the road-wheel
-    angle, with a Kalman filter on the linear single-track model at the measured speed.
+    """Vehicle sideslip angle from yaw rate, lateral acceleration and roll rate (IMU) and the
+    road-wheel angle, with a Kalman filter on the linear single-track model at the measured speed.
 
     States (beta, r); input delta; measurements yaw rate r and lateral acceleration
     ay = V (beta_dot + r). ``bicycle`` is a vtr_env.analysis.bicycle.Bicycle of the vehicle
     (its A, B are rebuilt at each speed); noise levels are the sensors' standard deviations.
+    The single-track model's sideslip is that of the vehicle's planar motion; a reference point
+    ``roll_lever`` [m] above the roll axis (vtr's sideslip channel is at the sprung-mass CG:
+    ``roll_lever_of``) also moves sideways as the body rolls, v_y = -roll_lever p, so the estimate
+    returned is beta - roll_lever p / V (p the roll rate). On the soft-rolling sedan (9 deg/g) at
+    40 km/h this is half the sideslip signal (tests/test_statespace.py).
     """
 
     def __init__(self, bicycle, dt: float, yaw_rate_noise: float = 0.005, ay_noise: float = 0.2,
-                 process_noise: float = 1e-3):
-        self.bike, self.dt = bicycle, dt
+                 process_noise: float = 1e-3, roll_lever: float = 0.0):
+        if not (np.isfinite(roll_lever) and abs(roll_lever) <= 5.0):
+            raise ValueError(f"roll_lever {roll_lever} m: must be within -5 .. 5 m (the reference point's "
+                             f"height above the roll axis)")
+        self.bike, self.dt, self.roll_lever = bicycle, dt, float(roll_lever)
         self.Rv = np.diag([yaw_rate_noise ** 2, ay_noise ** 2])
         self.Qw = np.eye(2) * process_noise ** 2
         self.kf = None
@@ -29,7 +37,8 @@ class SideslipEstimator:
         D = np.vstack([[0.0], speed * B[0:1]])
         return StateSpace(A, B, C, D).to_discrete(self.dt)
 
-    def __call__(self, yaw_rate: float, lateral_acceleration: float, road_wheel_angle: float, speed: float) -> float:
+    def __call__(self, yaw_rate: float, lateral_acceleration: float, road_wheel_angle: float, speed: float,
+                 roll_rate: float = 0.0) -> float:
         speed = max(speed, 3.0)
         sys = self._model(speed)
         if self.kf is None:
@@ -37,7 +46,14 @@ class SideslipEstimator:
         self.kf.sys = sys
         self.kf.predict([road_wheel_angle])
         self.kf.update([yaw_rate, lateral_acceleration], [road_wheel_angle])
-        return float(self.kf.x[0])
+        return float(self.kf.x[0]) - self.roll_lever * roll_rate / speed
+
+
+def roll_lever_of(spec) -> float:
+    """Height of a spec's sprung-mass CG above its kinematic roll axis [m]
+    (vtr_env.sim.linearize.roll_axis_height), the ``roll_lever`` of SideslipEstimator."""
+    from vtr_env.sim.linearize import roll_axis_height
+    return spec.chassis.cg_height - roll_axis_height(spec)
 
 
 G = 9.80665

@@ -182,24 +182,35 @@ def test_lqg_active_suspension_observes_the_states_from_travel_and_body_accelera
     assert np.corrcoef(est, truth)[0, 1] > 0.95             # the observer tracks the body velocity
 
 
-@pytest.mark.xfail(strict=True, reason="open: on the sedan with the data set's anti-roll bars (soft roll, "
-                   "9 deg/g) the single-track estimator's error is 0.46 of the signal and its correlation 0.89 "
-                   "(it met 0.4 and 0.9 on the earlier front-bar sedan); not analysed yet")
 def test_sideslip_estimated_from_imu_and_steering_tracks_the_truth():
-    from controllers import SideslipEstimator
+    """The sedan (soft roll, 9 deg/g) in a 0.2-0.6 Hz sine sweep at 40 km/h, 3 m/s^2, 100 Hz sensors
+    with noise: the Kalman filter on the single-track model, with the sprung CG's sideways motion
+    from roll (roll_lever_of: its height above the roll axis times the roll rate), tracks the
+    sprung-CG sideslip within 0.2 of the signal (r.m.s.; measured 0.09), correlation above 0.97
+    (0.996). Without the roll term the same filter misses by 0.46, correlation 0.89: at this speed
+    the roll's share is half the signal."""
+    from controllers import SideslipEstimator, roll_lever_of
     from vtr_env.analysis.bicycle import bicycle_from_spec
     from vtr_env.scenarios import SineSteer
     from vtr_env.sim import Simulator
     sim = Simulator(dot_brush("sedan"), log_capacity=40000)   # a tire the single-track model describes (no camber thrust)
     rec = SineSteer(speed=40 / 3.6, lateral_acceleration=3.0, f_start=0.2, f_end=0.6, sweep_time=15.0).run(sim).recording
-    est = SideslipEstimator(bicycle_from_spec(sim.spec, sim.tire), dt=0.01)
-    rng = np.random.default_rng(1)
     k = np.arange(0, len(rec), 10)                      # a 100 Hz sensor stream with noise
-    beta = np.array([est(rec["yaw_rate"][i] + rng.normal(0, 0.005), rec["ay"][i] + rng.normal(0, 0.2),
-                         rec["road_wheel_angle"][i], rec["vx"][i]) for i in k])
     truth = rec["sideslip"][k]
     sel = rec.time[k] > 3.0
-    err = np.sqrt(np.mean((beta[sel] - truth[sel]) ** 2))
-    # a linear-model estimator: close in the handling band, limited by the tires' transients
-    assert err < 0.4 * np.sqrt(np.mean(truth[sel] ** 2))
-    assert np.corrcoef(beta[sel], truth[sel])[0, 1] > 0.9
+    assert roll_lever_of(sim.spec) == pytest.approx(0.614, abs=0.001)   # roll centres on the ground
+
+    def errors(lever):
+        est = SideslipEstimator(bicycle_from_spec(sim.spec, sim.tire), dt=0.01, roll_lever=lever)
+        rng = np.random.default_rng(1)
+        beta = np.array([est(rec["yaw_rate"][i] + rng.normal(0, 0.005), rec["ay"][i] + rng.normal(0, 0.2),
+                             rec["road_wheel_angle"][i], rec["vx"][i], rec["roll_rate"][i] + rng.normal(0, 0.005))
+                         for i in k])
+        err = np.sqrt(np.mean((beta[sel] - truth[sel]) ** 2)) / np.sqrt(np.mean(truth[sel] ** 2))
+        return err, np.corrcoef(beta[sel], truth[sel])[0, 1]
+    err, corr = errors(roll_lever_of(sim.spec))
+    assert err < 0.2 and corr > 0.97
+    err0, corr0 = errors(0.0)                           # the planar sideslip alone
+    assert err0 > 0.4 and corr0 < 0.9
+    with pytest.raises(ValueError, match="roll_lever nan m: must be within -5 .. 5 m"):
+        SideslipEstimator(bicycle_from_spec(sim.spec, sim.tire), dt=0.01, roll_lever=math.nan)
