@@ -213,20 +213,23 @@ def test_standing_and_rolling_ring_tire_keeps_the_files_vertical_law():
             assert np.hypot(*up) == pytest.approx((fz - sim.ring.mass * 9.80665) / sim.ring.k_x, rel=0.005)
 
 
-def test_steady_cornering_spindle_loads_equal_the_plain_tires():
-    """Same car, same steady turn (20 m/s, fixed steer): every wheel's forces and moments with the
-    ring equal the plain tire's within 0.5 % of the load."""
+@pytest.mark.parametrize("speed, steering_wheel, throttle", [(20.0, 0.6, 0.08), (40.0, 0.25, 0.3)])
+def test_steady_cornering_spindle_loads_equal_the_plain_tires(speed, steering_wheel, throttle):
+    """Same car, same steady turn (0.35 g at 20 and 40 m/s, fixed steer): every wheel's forces with
+    the ring equal the plain tire's within 0.03 % of the load (measured 0.016 %) and its aligning
+    moment within 0.02 N m (0.007). The spinning belt's step correction keeps the static tilt
+    under the tire's moment: without that moment in it the forces were 0.09 % and Mz 0.06 N m off."""
     res = {}
     for dyn in ("plain", "rigid-ring"):
         sim = Simulator(ring_vehicle(dyn))
-        sim.reset(speed=20.0)
-        sim.set_controls(steering_wheel=0.6, throttle=0.08)
+        sim.reset(speed=speed)
+        sim.set_controls(steering_wheel=steering_wheel, throttle=throttle)
         sim.step(5000)
         res[dyn] = sim.wout[:, [K.W_FX, K.W_FY, K.W_FZ, K.W_MZ]].copy()
     fz = res["plain"][:, 2:3]
     assert np.abs(res["plain"][:, 1]).min() > 500                       # cornering
-    np.testing.assert_allclose(res["rigid-ring"][:, :3] / fz, res["plain"][:, :3] / fz, atol=0.005)
-    np.testing.assert_allclose(res["rigid-ring"][:, 3], res["plain"][:, 3], atol=0.005 * 0.3 * fz.max())
+    np.testing.assert_allclose(res["rigid-ring"][:, :3] / fz, res["plain"][:, :3] / fz, atol=3e-4)
+    np.testing.assert_allclose(res["rigid-ring"][:, 3], res["plain"][:, 3], atol=0.02)
 
 
 @pytest.mark.slow
