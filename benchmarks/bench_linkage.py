@@ -18,7 +18,7 @@ import mujoco
 from vtr_env.run import with_suspension
 from vtr_env.sim import Simulator
 from vtr_env.vehicles import get_vehicle
-from rates import best_rate  # benchmarks/rates.py, beside this script
+from rates import best_rates  # benchmarks/rates.py, beside this script
 
 
 def main(argv=None):
@@ -53,7 +53,7 @@ def main(argv=None):
     jobs = {"bare mj_step, linkage model": bare, "vtr, linkage": run_sim("linkage"), "vtr, fitted K&C table": run_sim("kc-table")}
     for f in jobs.values():
         f()
-    r = {k: best_rate(f, n, a.repeat) for k, f in jobs.items()}
+    r = best_rates(jobs, n, a.repeat)
     dt = m.opt.timestep
     print(f"vehicle {a.vehicle}: linkage model nv={m.nv}, neq={m.neq}, K&C-table nv={sims['kc-table'].model.nv}, "
           f"timestep {dt} s; {platform.processor() or platform.machine()}, mujoco {mujoco.__version__}")

@@ -21,7 +21,7 @@ import mujoco
 
 from vtr_env.sim import Simulator
 from vtr_env.vehicles import get_vehicle, override
-from rates import best_rate  # benchmarks/rates.py, beside this script
+from rates import best_rates  # benchmarks/rates.py, beside this script
 
 TIRES = Path(__file__).resolve().parents[1] / "tests" / "data" / "tires"
 
@@ -63,7 +63,7 @@ def main(argv=None):
             "bare mj_step, plain model": run_bare("plain"), "vtr, plain MF": run_sim("plain")}
     for f in jobs.values():           # warm-up
         f()
-    r = {k: best_rate(f, n, a.repeat) for k, f in jobs.items()}
+    r = best_rates(jobs, n, a.repeat)
     m = bare["rigid-ring"][0]
     print(f"vehicle {a.vehicle}, tire {a.tire}: ring model nv={m.nv}, plain nv={bare['plain'][0].nv}, "
           f"timestep {m.opt.timestep} s; {platform.processor() or platform.machine()}, mujoco {mujoco.__version__}")
