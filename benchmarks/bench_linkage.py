@@ -5,7 +5,8 @@ linkage model (no tire callback), all with the vehicle's MF tire.
     python benchmarks/bench_linkage.py [--vehicle hmmwv] [--steps 10000] [--repeat 3] [--timestep 0.001]
 
 Prints steps/s of this process's CPU time (one core), the ratio to the linkage model's bare
-mj_step and the real-time factor at the simulator's step; best of --repeat.
+mj_step and the real-time factor at the simulator's step; the jobs in turn in each of --repeat rounds,
+the best round each.
 """
 from __future__ import annotations
 

@@ -1,14 +1,15 @@
 """Step rates of the rigid-ring tire in one run: the simulator with rings on all four wheels, the
 bare mj_step of the same ring model, and the simulator with the plain MF tire (the same file).
 
-    python benchmarks/bench_ring.py [--vehicle sedan] [--tire PacejkaBook_Defaults.tir] [--steps 20000] [--timestep 0.001]
+    python benchmarks/bench_ring.py [--vehicle sedan] [--tire PacejkaBook_Defaults.tir] [--steps 20000] [--timestep 0.002]
 
-The ring's step is 2 ms (--timestep 0.002; the default 1 ms is the simulator's): its belt modes on
-the road (up to 109 Hz for this file) need omega h <= 1.5, 2.2 ms; at 2 ms the free decay gives the
-file's modes within 0.01 % and ISO 4138 / ISO 7401 match the plain tire (tests/test_tire_ring.py).
+The default --timestep is the ring's step, 2 ms (the simulator's own default is 1 ms): its belt
+modes on the road (up to 109 Hz for this file) need omega h <= 1.5, 2.2 ms; at 2 ms the free decay
+gives the file's modes within 0.01 % and ISO 4138 / ISO 7401 match the plain tire
+(tests/test_tire_ring.py).
 Bare: the same MJCF stepped with mj_step and no tire callback for its data. Prints
 steps/s of CPU time (one core), the ratio to the model's own bare mj_step and the real-time
-factor; best of --repeat.
+factor; the jobs in turn in each of --repeat rounds, the best round each.
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ def main(argv=None):
     ap.add_argument("--tire", default="PacejkaBook_Defaults.tir")
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--timestep", type=float, default=1e-3, help="physics step [s]")
+    ap.add_argument("--timestep", type=float, default=2e-3, help="physics step [s] (default: the ring's 2 ms)")
     ap.add_argument("--json", help="also write the figures to this file")
     a = ap.parse_args(argv)
     n = a.steps
