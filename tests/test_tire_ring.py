@@ -236,7 +236,7 @@ def test_steady_cornering_spindle_loads_equal_the_plain_tires(speed, steering_wh
 @pytest.mark.parametrize("step", [STEP, RING_STEP])
 def test_iso4138_steady_state_circle_with_the_ring_matches_the_plain_tire(step):
     """ISO 4138 constant speed: the ring tire's gradients at 1 and 2 ms within 1 % of the plain MF
-    tire's (at 1 ms; measured within 0.2 %); to the limit, where the unloaded inner rear wheel spins
+    tire's (at 1 ms; measured within 0.07 %); to the limit, where the unloaded inner rear wheel spins
     up to 290 rad/s (the belt's whirl stays stable: the gyroscopic step correction)."""
     from vtr_env.scenarios import SteadyStateCircle
     plain = SteadyStateCircle().run(Simulator(ring_vehicle("plain"))).metrics
