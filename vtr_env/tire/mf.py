@@ -122,6 +122,7 @@ import numpy as np
 
 from .base import (FX, FY, FZ, GAMMA, MU, MX, MY, MZ, OMEGA, PSI_DOT, R_LOADED, SIDE, VSX, VSY, VX, TireModel,
                    load_range_text)
+from .ring import MAX_MODE_STEP, contact_modes, residual_compliances, ring_parameters
 from .tir import TirError, TirFile, read_tir
 
 
@@ -894,7 +895,6 @@ class MagicFormulaTire(TireModel):
     def __init__(self, source: str | Path | TirFile, inflation_pressure: float | None = None,
                  limit_slip: bool = True, damping: tuple[float, float] | None = None,
                  transient: bool | None = True, dynamics: str | None = "plain", turn_slip: bool | None = None):
-        from .ring import ring_parameters
         self.tir = source if isinstance(source, TirFile) else read_tir(source)
         self.version = self.tir.version
         self.inflation_pressure = inflation_pressure
@@ -931,7 +931,6 @@ class MagicFormulaTire(TireModel):
 
     def _check_ring(self):
         """A positive residual stiffness in every direction at FNOMIN (vtr_env.tire.ring)."""
-        from .ring import residual_compliances
         ring, g, where = self.ring, self.tir.params, self.tir.path
         fz0 = self.nominal_load
         rl = self.loaded_radius(fz0)
@@ -962,7 +961,6 @@ class MagicFormulaTire(TireModel):
         modes end at 80 Hz): omega h <= MAX_MODE_STEP, else a one-line ValueError (2 ms passes)."""
         if self.ring is None:
             return self
-        from .ring import MAX_MODE_STEP
         name, f = max(self.ring_modes(self.tir.params["FNOMIN"]).items(), key=lambda kv: kv[1])
         if 2.0 * math.pi * f * h > MAX_MODE_STEP:
             raise ValueError(f"timestep {h} s: the rigid ring's {name} mode on the road ({f:.1f} Hz at FNOMIN) needs "
@@ -977,7 +975,6 @@ class MagicFormulaTire(TireModel):
     def ring_modes(self, fz: float) -> dict[str, float]:
         """The rigid ring's natural frequencies [Hz] standing on the road at load fz with the rim
         fixed (vtr_env.tire.ring.contact_modes), from the residual stiffnesses at that load."""
-        from .ring import contact_modes
         if self.ring is None:
             raise ValueError("ring_modes: this tire has no rigid ring (dynamics = 'plain')")
         rl = self.loaded_radius(fz)
