@@ -95,12 +95,12 @@ def test_impact_harshness_on_the_rigid_ring_tire(tmp_path):
                      "--set", f"tire={tire}", "--set", "after=0.3"]) == 0
         recs[tire] = read_recording(out / "channels.parquet")
     ring, plain = recs["rigid-ring"], recs["enveloping"]
-    assert "q.fl_belt_z" not in plain.channels
+    assert not np.any(plain["belt_z_fl"])                              # no belt: no sidewall deflection
     t0, _ = ImpactHarshness(after=0.3)._window(get_vehicle("van"))  # 0.1 s before the front wheels reach the cleat
     before = (ring.time > t0 - 0.3) & (ring.time < t0)
     for c in ("fl", "rr"):
         assert np.mean(ring[f"Fz_{c}"][before]) == pytest.approx(np.mean(plain[f"Fz_{c}"][before]), rel=2e-3)
-    belt = ring["q.fl_belt_z"]
+    belt = ring["belt_z_fl"]
     assert np.ptp(belt[ring.time > t0]) > 10 * np.ptp(belt[before]) > 0
 
 

@@ -13,20 +13,16 @@ from vtr_env.scenarios.tire_rig import CLEAT_AT, CleatSpec, TireRig, dynamic_frf
 from vtr_env.tire.mf import MagicFormulaTire
 
 BOOK = Path(__file__).parent / "data" / "tires" / "PacejkaBook_Defaults.tir"
-BELT = ("fl_belt_x", "fl_belt_z", "fl_belt_y", "fl_belt_camber", "fl_belt_yaw")
-
-
 def ring_energy(sim, rec):
-    """Vibration energy of the belt on its sidewall [J]: springs (from the mean) and relative motion."""
-    m = sim.model
+    """Vibration energy of the belt on its sidewall [J]: springs (from the mean deflection) and the
+    belt's motion on the rim (the deflections' rates)."""
+    r = sim.ring
     e = 0.0
-    for j in BELT:
-        jid = m.joint(j).id
-        q, v = rec[f"q.{j}"], rec[f"v.{j}"]
-        inertia = sim.ring.mass if "camber" not in j and "yaw" not in j else sim.ring.ixx
-        e = e + 0.5 * m.jnt_stiffness[jid] * (q - q[-200:].mean()) ** 2 + 0.5 * inertia * v ** 2
-    windup = rec["q.fl_belt_spin"] - rec["q.fl_spin"]
-    return e + 0.5 * sim.ring.k_windup * (windup - windup[-200:].mean()) ** 2
+    for name, k, inertia in (("x", r.k_x, r.mass), ("z", r.k_x, r.mass), ("y", r.k_y, r.mass),
+                             ("camber", r.k_tilt, r.ixx), ("yaw", r.k_tilt, r.ixx), ("windup", r.k_windup, r.iyy)):
+        q = rec[f"belt_{name}_fl"]
+        e = e + 0.5 * k * (q - q[-200:].mean()) ** 2 + 0.5 * inertia * np.gradient(q, rec["time"]) ** 2
+    return e
 
 
 def test_free_rolling_on_the_drum_neither_gains_nor_creates_energy():
@@ -52,12 +48,12 @@ def test_free_rolling_on_the_drum_neither_gains_nor_creates_energy():
         if kick["n"] == 0:     # one kick of the belt at the start of the record
             kick["n"] = 1
             m = sim.model
-            sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_x").id]] += 0.3
-            sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_camber").id]] += 1.0
+            sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_px").id]] += 0.3
+            sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_roll").id]] += 1.0
         return {}
     tr.run(v, 0.5, settle=0.5, forcing=forcing)
     full = sim.recording()
-    rec = {k: full[k][-2000:] for k in full.channels}        # the recorded 0.5 s at 0.25 ms
+    rec = {k: full[k][-2000:] for k in (*full.channels, "time")}   # the recorded 0.5 s at 0.25 ms
     e = ring_energy(sim, rec)
     windows = e[:1600].reshape(16, 100).max(axis=1)           # 25 ms windows
     assert np.all(np.diff(windows) < 0.02 * windows[0])

@@ -12,7 +12,7 @@ from vtr_env.sim import kernel as K
 from vtr_env.scenarios.tire_rig import fixed_rim, free_decay_modes
 from vtr_env.tire.mf import MagicFormulaTire, loaded_radius, ring_residual
 from vtr_env.tire.rig import steady_state
-from vtr_env.tire.ring import ring_parameters, step_mode
+from vtr_env.tire.ring import ring_parameters
 from vtr_env.tire.tir import TirError, read_tir
 from vtr_env.vehicles import get_vehicle, override
 
@@ -83,54 +83,55 @@ def test_residual_stiffness_puts_the_sidewall_in_series_with_the_overall_stiffne
 # ---------------------------------------------------------------------------------------
 # the belt on a fixed rim, in the simulator at its step
 # ---------------------------------------------------------------------------------------
+# the belt's coordinate kicked (its world slides and hinges) and the sidewall deflection it moves
+KICKS = {"belt_x": "belt_px", "belt_z": "belt_pz", "belt_y": "belt_py", "belt_camber": "belt_roll",
+         "belt_yaw": "belt_heading", "belt_windup": "belt_spin"}
+
+
 @pytest.mark.parametrize("step", [STEP, RING_STEP])
-@pytest.mark.parametrize("joint, freq, damp", [("belt_x", "FREQ_LONG", "DAMP_LONG"), ("belt_z", "FREQ_LONG", "DAMP_LONG"),
-                                               ("belt_y", "FREQ_LAT", "DAMP_LAT"), ("belt_camber", "FREQ_YAW", "DAMP_YAW"),
-                                               ("belt_yaw", "FREQ_YAW", "DAMP_YAW"), ("windup", "FREQ_WINDUP", "DAMP_WINDUP")])
-def test_free_decay_on_a_fixed_rim_gives_the_files_frequency_and_damping(joint, freq, damp, step):
-    """Kick one belt coordinate, fit the decay: the undamped frequency within 2 % of FREQ_* (the
-    stated requirement; the modes matched to the step give it within 0.01 % at 1 and 2 ms, where
-    the continuous ones were 0.3 % and 2.6 % off) and the damping ratio within 0.002 of DAMP_*."""
+@pytest.mark.parametrize("channel, freq, damp", [("belt_x", "FREQ_LONG", "DAMP_LONG"), ("belt_z", "FREQ_LONG", "DAMP_LONG"),
+                                                 ("belt_y", "FREQ_LAT", "DAMP_LAT"), ("belt_camber", "FREQ_YAW", "DAMP_YAW"),
+                                                 ("belt_yaw", "FREQ_YAW", "DAMP_YAW"),
+                                                 ("belt_windup", "FREQ_WINDUP", "DAMP_WINDUP")])
+def test_free_decay_on_a_fixed_rim_gives_the_files_frequency_and_damping(channel, freq, damp, step):
+    """Kick the belt, fit the decay of its deflection: the undamped frequency within 2 % of FREQ_*
+    (the stated requirement; the modes matched to the step give it within 0.1 % at 1 and 2 ms, where
+    the unmatched explicit step is 2.2 % and 7.2 % off for 80 Hz) and the damping ratio within 0.0005
+    of DAMP_*."""
     g = read_tir(BOOK).params
     sim = fixed_rim(BOOK, timestep=step)
     m = sim.model
-    moved = "belt_spin" if joint == "windup" else joint
-    sim.data.qvel[m.jnt_dofadr[m.joint(f"fl_{moved}").id]] = 0.01
+    sim.data.qvel[m.jnt_dofadr[m.joint(f"fl_{KICKS[channel]}").id]] = 0.01
     sim.step(round(0.3 / step))
     rec = sim.recording()
-    q = rec[f"q.fl_{moved}"] - (rec["q.fl_spin"] if joint == "windup" else 0.0)
-    (f, zeta), = free_decay_modes(rec.time, q)
+    (f, zeta), = free_decay_modes(rec.time, rec[f"{channel}_fl"])
     assert f == pytest.approx(g[freq], rel=0.001)
     assert zeta == pytest.approx(g[damp], abs=0.0005)
 
 
 @pytest.mark.parametrize("step", [1e-4, STEP, RING_STEP, 2.5e-3])
 def test_matched_modes_put_the_discrete_poles_on_the_continuous_ones(step):
-    """RingParameters.for_step: the one-mode step v' = (m v - h k q)/(m + h c), q' = q + h v' with
-    the matched k and c has the poles exp(s h) of the file's mode s = -zeta w +- i w sqrt(1 - zeta^2),
-    for every mode (closed form, independent of the simulator); the continuous k and c do not."""
+    """RingParameters.for_step: the explicit one-mode step v' = v - h (k q + c v)/m, q' = q + h v'
+    with the matched k and c has the poles exp(s h) of the file's mode s = -zeta w +- i w sqrt(1 - zeta^2)
+    (translation and wind-up; closed form, independent of the simulator); the file's k and c do
+    not. The tilt keeps the file's (the kernel's gyroscopic step matches it, tested below)."""
     r = ring_parameters(read_tir(BOOK))
     rs = r.for_step(step)
-    for name, inertia in (("long", r.mass), ("lat", r.mass), ("yaw", r.ixx), ("windup", r.iyy)):
+    for name, inertia in (("long", r.mass), ("lat", r.mass), ("windup", r.iyy)):
         w, zeta = 2 * math.pi * getattr(r, f"freq_{name}"), getattr(r, f"damp_{name}")
         s = complex(-zeta * w, w * math.sqrt(1 - zeta ** 2))
 
         def poles(ring):
             k = inertia * (2 * math.pi * getattr(ring, f"freq_{name}")) ** 2
             c = ring.damping(k, inertia, getattr(ring, f"damp_{name}"))
-            mc = inertia + step * c
-            a = np.array([[1 - step ** 2 * k / mc, step * inertia / mc], [-step * k / mc, inertia / mc]])
+            a = np.array([[1 - step ** 2 * k / inertia, step * (1 - step * c / inertia)],
+                          [-step * k / inertia, 1 - step * c / inertia]])
             return sorted(np.linalg.eigvals(a), key=lambda z: z.imag)
         assert poles(rs)[1] == pytest.approx(np.exp(s * step), abs=1e-12)
         if step >= STEP:
             assert abs(poles(r)[1] - np.exp(s * step)) > 1e-4
+    assert (rs.freq_yaw, rs.damp_yaw) == (r.freq_yaw, r.damp_yaw)
     assert rs.step == step and r.step == 0.0
-    # the inverse: the continuous mode of the matched joint at this step is the file's
-    for inertia, k, c, k0, c0 in ((r.ixx, rs.k_tilt, rs.c_tilt, r.k_tilt, r.c_tilt),
-                                  (r.mass, rs.k_x, rs.c_x, r.k_x, r.c_x)):
-        assert step_mode(inertia, k, c, step) == pytest.approx((k0, c0), rel=1e-9)
-    with pytest.raises(ValueError, match="has no oscillating discrete mode"):
-        step_mode(1.0, 1e6, 1e5, step)
     with pytest.raises(ValueError, match=r"timestep 0.005 s: the rigid ring's FREQ_LONG = 80 Hz needs a step of at most"):
         r.for_step(5e-3)
     # in the simulator the belt's modes on the road bound the step too (in-plane 2: 108.7 Hz at FNOMIN)
@@ -152,10 +153,10 @@ def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring(step, 
     r = ring_parameters(read_tir(BOOK))
     sim = fixed_rim(BOOK, timestep=step, spin=omega)
     m = sim.model
-    sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_camber").id]] = 0.01
+    sim.data.qvel[m.jnt_dofadr[m.joint("fl_belt_roll").id]] = 0.01
     sim.step(round(0.3 / step))
     rec = sim.recording()
-    measured = free_decay_modes(rec.time, rec["q.fl_belt_camber"] + 1j * rec["q.fl_belt_yaw"])
+    measured = free_decay_modes(rec.time, rec["belt_camber_fl"] + 1j * rec["belt_yaw_fl"])
     roots = np.roots([r.ixx, r.c_tilt + 1j * r.iyy * omega, r.k_tilt])
     # the sense of the whirl is the sign of the frequency in z = camber + i yaw: negative = with the spin
     expected = sorted((-abs(s) / (2 * math.pi) if s.imag < 0 else abs(s) / (2 * math.pi), -s.real / abs(s))
@@ -170,9 +171,9 @@ def test_the_ring_stays_stable_at_high_spin(step):
     """A kicked belt on a car at 75 m/s (Omega = 250 rad/s) decays at 1 and 2 ms."""
     sim = Simulator(ring_vehicle(), timestep=step)
     sim.reset(speed=75.0)
-    sim.data.qvel[sim.model.jnt_dofadr[sim.model.joint("fl_belt_camber").id]] = 2.0
+    sim.data.qvel[sim.model.jnt_dofadr[sim.model.joint("fl_belt_roll").id]] += 2.0
     sim.step(round(1.0 / step))
-    tilt = sim.recording()["q.fl_belt_camber"]
+    tilt = sim.recording()["belt_camber_fl"]
     n = round(0.1 / step)
     assert np.abs(tilt[-3 * n:]).max() < 0.05 * np.abs(tilt[:n]).max()
 
@@ -208,9 +209,7 @@ def test_standing_and_rolling_ring_tire_keeps_the_files_vertical_law():
         for i, c in enumerate(sim.corners):
             fz = w[i, K.W_FZ]
             assert w[i, K.W_RL] == pytest.approx(loaded_radius(tir, fz, w[i, K.W_OMEGA]), abs=5e-5)
-            m = sim.model
-            up = np.array([sim.data.qpos[m.jnt_qposadr[m.joint(f"{c}_belt_{a}").id]] for a in "xz"])
-            assert np.hypot(*up) == pytest.approx((fz - sim.ring.mass * 9.80665) / sim.ring.k_x, rel=0.005)
+            assert np.hypot(w[i, K.W_BELT_X], w[i, K.W_BELT_Z]) == pytest.approx((fz - sim.ring.mass * 9.80665) / sim.ring.k_x, rel=0.005)
 
 
 @pytest.mark.parametrize("speed, steering_wheel, throttle", [(20.0, 0.6, 0.08), (40.0, 0.25, 0.3)])

@@ -9,14 +9,12 @@ Model structure (names are the interface the simulator relies on):
                        {c}_lateral (slide, + = outward), {c}_toe (hinge, + = toe-in),
                        {c}_steer (front, hinge z, + = left), {c}_camber (hinge, + = top out)
         {c}_wheel      hinge {c}_spin (y, + = forward rolling); static toe/camber in its frame
-        {c}_belt       only for a rigid-ring tire (vtr_env.tire.ring): the belt, beside the rim
-                       on the upright, joints {c}_belt_x, {c}_belt_z (slides in the wheel plane),
-                       {c}_belt_y (lateral slide), {c}_belt_camber (hinge x), {c}_belt_yaw (hinge z),
-                       {c}_belt_spin (hinge y); the sidewall is their linear MJCF stiffness and
-                       damping (in the non-rotating wheel-carrier frame, as MF-Swift's ring
-                       equations, so a steady deflection dissipates nothing) and the fixed tendon
-                       {c}_windup = belt_spin - spin with the wind-up stiffness and damping; the
-                       rim keeps the rest of the wheel's mass and inertias
+    {c}_belt           only for a rigid-ring tire (vtr_env.tire.ring): the belt, a body of its own
+                       in the world (out of the vehicle's kinematic tree and its constraint solve),
+                       on world slides {c}_belt_px, _py, _pz and hinges {c}_belt_heading (z),
+                       {c}_belt_roll (x), {c}_belt_spin (y), in that order (singular only with the
+                       wheel on its side); the rim keeps the rest of the wheel's mass and inertias.
+                       The sidewall between belt and rim is the kernel's (vtr_env.sim.kernel._sidewall)
 
 Kinematics vs travel are joint equality polynomials (a joint exists only where its
 polynomial is non-zero); steer angles follow the rack through an Ackermann
@@ -85,23 +83,14 @@ def _fmt(v):
     return [float(np.round(c, 12)) for c in v]
 
 
-def _add_belt(up, model, corner: str, ring, r: float, w: float, euler, pos=None) -> None:
-    """The belt body of a rigid-ring tire beside its rim (module docstring), at ``pos`` in ``up``."""
-    belt = up.add("body", name=f"{corner}_belt", euler=euler, pos=None if pos is None else _fmt(pos))
+def _add_belt(model, corner: str, ring, r: float, w: float) -> None:
+    """The belt body of a rigid-ring tire (module docstring): a kinematic tree of its own."""
+    belt = model.worldbody.add("body", name=f"{corner}_belt")
     belt.add("inertial", pos=[0, 0, 0], mass=ring.mass, diaginertia=_fmt([ring.ixx, ring.iyy, ring.ixx]))
-    axes = {"belt_x": ("slide", [1, 0, 0]), "belt_z": ("slide", [0, 0, 1]), "belt_y": ("slide", [0, 1, 0]),
-            "belt_camber": ("hinge", [1, 0, 0]), "belt_yaw": ("hinge", [0, 0, 1])}
-    joints = ring.joints()
-    for name, (jtype, axis) in axes.items():
-        k, c = joints[name]
-        belt.add("joint", name=f"{corner}_{name}", type=jtype, axis=axis, stiffness=float(np.round(k, 6)),
-                 damping=float(np.round(c, 9)))
-    belt.add("joint", name=f"{corner}_belt_spin", type="hinge", axis=[0, 1, 0])
-    k, c = joints["windup"]
-    windup = model.tendon.add("fixed", name=f"{corner}_windup", stiffness=float(np.round(k, 6)),
-                              damping=float(np.round(c, 9)))
-    windup.add("joint", joint=f"{corner}_belt_spin", coef=1.0)
-    windup.add("joint", joint=f"{corner}_spin", coef=-1.0)
+    for name, jtype, axis in (("belt_px", "slide", [1, 0, 0]), ("belt_py", "slide", [0, 1, 0]),
+                              ("belt_pz", "slide", [0, 0, 1]), ("belt_heading", "hinge", [0, 0, 1]),
+                              ("belt_roll", "hinge", [1, 0, 0]), ("belt_spin", "hinge", [0, 1, 0])):
+        belt.add("joint", name=f"{corner}_{name}", type=jtype, axis=axis)
     belt.add("geom", name=f"{corner}_tire", type="cylinder", size=_fmt([r, w / 2]),
              zaxis=[0, 1, 0], rgba=[0.12, 0.12, 0.12, 1], group=1)
 
@@ -163,7 +152,7 @@ def add_wheel(up, model, spec: VehicleSpec, corner: str, y_sign: float, camber: 
               solreffriction=EQ_SOLREF, solimpfriction=BRAKE_SOLIMP)
     r, w, _ = tire_geometry(spec.tire)
     if ring is not None:
-        _add_belt(up, model, corner, ring, r, w, _fmt([rx, 0, rz]), pos)
+        _add_belt(model, corner, ring, r, w)
     else:
         wheel.add("geom", name=f"{corner}_tire", type="cylinder", size=_fmt([r, w / 2]),
                   zaxis=[0, 1, 0], rgba=[0.12, 0.12, 0.12, 1], group=1)

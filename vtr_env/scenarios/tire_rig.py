@@ -19,7 +19,7 @@ The rig's carrier and corner are the compact sedan's front corner (sprung and un
 spring, damper); its wheel is the sedan's, with at least 1.5 times the tire belt's mass and polar
 inertia (the belt is part of the wheel). The rigs step at ``RIG_STEP`` = 0.25 ms: the stiffest
 standing-tire ring mode (about 110 Hz, in-plane) is then integrated within 0.2 % and the FRFs are
-resolved to 150 Hz (the vehicle runs the ring at 1 ms).
+resolved to 150 Hz (the vehicle runs the ring at 2 ms).
 """
 from __future__ import annotations
 
@@ -103,10 +103,9 @@ def fixed_rim(tire_file: str | Path, timestep: float = 1e-3, spin: float = 0.0) 
     m.opt.gravity[:] = 0.0
     sim.reset()
     sim.data.qpos[m.jnt_qposadr[m.joint("chassis_z").id]] += 1.0
-    sim.data.qpos[m.jnt_qposadr[m.joint("fl_belt_z").id]] = 0.0
     hold(sim, *(m.joint(j).name for j in range(m.njnt) if "belt" not in m.joint(j).name))
-    for j in ("fl_spin", "fl_belt_spin"):
-        sim.data.qvel[m.jnt_dofadr[m.joint(j).id]] = spin
+    sim.data.qvel[m.jnt_dofadr[m.joint("fl_spin").id]] = spin
+    sim.place_belts({"fl": 0.0})
     return sim
 
 
@@ -214,8 +213,9 @@ class TireRig:
             rl = self.tire.loaded_radius(self.load)
             h = contact_plane(cp, sim.road_p, wheel[0], wheel[1], 1.0, 0.0, self.tire.unloaded_radius - rl, 0.0)[0]
             d.qpos[m.jnt_qposadr[m.joint("chassis_z").id]] += rl + h - wheel[2]
-            if sim.ring is not None:
-                d.qpos[m.jnt_qposadr[m.joint("fl_belt_z").id]] = (self.load - sim.ring.mass * 9.80665) / sim.ring.k_x
+        if sim.ring is not None:      # the belt on the rim as it now stands (at the load's deflection)
+            sim.place_belts({"fl": (self.load - sim.ring.mass * 9.80665) / sim.ring.k_x} if self.axle == "fixed"
+                            else None)
 
 
 # ------------------------------------------------------------------------------------------ cleat

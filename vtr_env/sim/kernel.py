@@ -23,7 +23,8 @@ A rigid-ring tire (vtr_env.tire.ring; a belt body per wheel, CI_BELT >= 0): the 
 its frame and the camber are the rim's (so the steady-state wrench on the rim is the plain
 tire's), but the slips and the turn rate come from the belt's motion (its own spin, its
 translation and tilt), the wheel load from the residual spring between belt and road
-(``ring_vertical_load``, damped by the residual damping), and the tire's loads act on the belt.
+(``ring_vertical_load``, damped by the residual damping), and the tire's loads act on the belt;
+the belt is a body of its own, held to the rim by the sidewall (``_sidewall``).
 
 Effective road (enveloping contact): the contact plane's forward slope beta and its change per
 distance the wheel centre rolls (the effective curvature) set the rotation rate of the contact
@@ -50,25 +51,26 @@ from .contact import CP_METHOD, ENVELOPING, N_CP, contact_plane, surface_velocit
 MAX_POINTS = 16  # spring/damper/torque table points
 MAX_GEARS = 8
 
-# corner integer parameters (CI_BELT: the belt body of a rigid-ring tire, -1 without; CI_BELT_SPIN_V
-# its spin dof, CI_BELT_TILT_V / _Q its camber dof and qpos address, the yaw's the next)
+# corner integer parameters (CI_BELT: the belt body of a rigid-ring tire, -1 without)
 (CI_WHEEL, CI_UPRIGHT, CI_ROOT, CI_TRAVEL_Q, CI_TRAVEL_V, CI_SPIN_V, CI_PARTNER, CI_DRIVE_ACT,
- CI_NSPRING, CI_NDAMPER, CI_SIDE, CI_BELT, CI_BELT_SPIN_V, CI_BELT_TILT_V, CI_BELT_TILT_Q) = range(15)
-N_CI = 15
+ CI_NSPRING, CI_NDAMPER, CI_SIDE, CI_BELT) = range(12)
+N_CI = 12
 # corner float parameters: suspension, tire radius and vertical stiffness/damping, the contact
 # parameter row (vtr_env.sim.contact, N_CP entries from CF_CONTACT), the tire's vertical law
-# (CF_KZ1 ... CF_QFCY: TireModel.vertical_law), and the rigid ring's vertical sidewall stiffness
-# (0 without a ring), residual damping fractions DAMP_RESIDUAL, DAMP_VLOW [s] below VXLOW, and
-# for the gyroscopic step correction (``_gyro_correction``) the step h [s], the belt's inertias I_bx,
-# I_by [kg m^2], its tilt joints' stiffness [N m/rad] and damping [N m s/rad] and those of the
-# continuous mode their step reproduces (vtr_env.tire.ring.step_mode)
+# (CF_KZ1 ... CF_QFCY: TireModel.vertical_law), and the rigid ring's (zeros without one): the
+# sidewall's in-plane translational stiffness [N/m] and damping [N s/m] (x and z), lateral (y),
+# wind-up [N m/rad, N m s/rad] (matched to the step: vtr_env.tire.ring.RingParameters.for_step) and
+# tilt (camber and yaw, the file's: ``_sidewall`` matches them), the residual damping fractions
+# DAMP_RESIDUAL, DAMP_VLOW [s] below VXLOW [m/s], the step h [s] and the belt's inertias I_bx, I_by
+# [kg m^2]
 (CF_PRELOAD, CF_BUMP_CLEAR, CF_BUMP_K, CF_REB_CLEAR, CF_REB_K, CF_ARB, CF_DRIVE_SHARE, CF_R0, CF_KZ,
  CF_CZ) = range(10)
 CF_CONTACT = 10
 (CF_KZ1, CF_KZ2, CF_KZV, CF_RE_D, CF_RE_B, CF_RE_F, CF_FZ0, CF_R_GROWTH, CF_QFCX, CF_QFCY,
- CF_RING_KZ, CF_DAMP_RES, CF_DAMP_VLOW, CF_VXLOW, CF_RING_STEP, CF_BELT_IXX, CF_BELT_IYY, CF_TILT_K,
- CF_TILT_C, CF_TILT_K0, CF_TILT_C0, CF_HYDROPLANING) = range(CF_CONTACT + N_CP, CF_CONTACT + N_CP + 22)
-N_CF = CF_CONTACT + N_CP + 22   # CF_HYDROPLANING: the tire's hydroplaning constant (road.grip.tire_constant)
+ CF_RING_KZ, CF_RING_CX, CF_RING_KY, CF_RING_CY, CF_RING_KW, CF_RING_CW, CF_TILT_K, CF_TILT_C,
+ CF_DAMP_RES, CF_DAMP_VLOW, CF_VXLOW, CF_RING_STEP, CF_BELT_IXX, CF_BELT_IYY,
+ CF_HYDROPLANING) = range(CF_CONTACT + N_CP, CF_CONTACT + N_CP + 25)
+N_CF = CF_CONTACT + N_CP + 25   # CF_HYDROPLANING: the tire's hydroplaning constant (road.grip.tire_constant)
 # vehicle integer parameters
 VI_CHASSIS, VI_ROOT, VI_NGEARS, VI_NSRC, VI_TIRE_MODEL = range(5)
 N_VI = 5
@@ -99,10 +101,16 @@ WHEEL_CHANNELS = (
     ("friction", "-"), ("contact_x", "m"), ("contact_y", "m"), ("contact_z", "m"),
     ("loaded_radius", "m"), ("rolling_radius", "m"), ("drive_torque", "N m"), ("steer", "rad"),
     ("road_slope", "-"), ("road_curvature", "1/m"), ("turn_rate", "rad/s"),
+    ("belt_x", "m"), ("belt_y", "m"), ("belt_z", "m"), ("belt_camber", "rad"), ("belt_yaw", "rad"),
+    ("belt_windup", "rad"),
 )
 (W_FX, W_FY, W_FZ, W_MX, W_MY, W_MZ, W_KAPPA, W_ALPHA, W_CAMBER, W_GAMMA, W_TRAVEL, W_TRAVEL_RATE,
  W_SPRING, W_DAMPER, W_OMEGA, W_VX, W_VSX, W_VSY, W_ROAD_Z, W_MU, W_CX, W_CY, W_CZ, W_RL, W_RE,
- W_DRIVE, W_STEER, W_SLOPE, W_CURV, W_PSI_DOT) = range(len(WHEEL_CHANNELS))
+ W_DRIVE, W_STEER, W_SLOPE, W_CURV, W_PSI_DOT, W_BELT_X, W_BELT_Y, W_BELT_Z, W_BELT_CAMBER, W_BELT_YAW,
+ W_BELT_WINDUP) = range(len(WHEEL_CHANNELS))
+# belt_*: a rigid ring's sidewall deflection, the belt against the rim (0 without a ring): x forward
+# (along a x z_world, a the spin axis), y along a, z = x x a; camber about x, yaw about z, wind-up
+# about a
 N_WO = len(WHEEL_CHANNELS)
 # per-wheel contact frame kept between the stages: x_c (3), y_c (3), n (3), C - W (3); and the
 # wheel centre's x, y (kept to the next step, for the effective road's curvature)
@@ -203,7 +211,11 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
         wb, ub, root, bb = ci[i, CI_WHEEL], ci[i, CI_UPRIGHT], ci[i, CI_ROOT], ci[i, CI_BELT]
         ring = bb >= 0
         cp = cf[i, CF_CONTACT:CF_CONTACT + N_CP]
-        omega = qvel[ci[i, CI_BELT_SPIN_V]] if ring else qvel[ci[i, CI_SPIN_V]]   # the belt's own spin
+        if ring:        # the belt's own spin: its angular velocity about its axis against the upright's
+            omega = ((cvel[bb, 0] - cvel[ub, 0]) * xmat[bb, 1] + (cvel[bb, 1] - cvel[ub, 1]) * xmat[bb, 4]
+                     + (cvel[bb, 2] - cvel[ub, 2]) * xmat[bb, 7])
+        else:
+            omega = qvel[ci[i, CI_SPIN_V]]
         r0 = cf[i, CF_R0] + cf[i, CF_R_GROWTH] * omega * omega     # free radius, centrifugal growth
         kz, cz = cf[i, CF_KZ], cf[i, CF_CZ]
         wx, wy, wz = xpos[wb, 0], xpos[wb, 1], xpos[wb, 2]
@@ -230,8 +242,8 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
         cx, cy, cz_ = wx - r_loaded * rx, wy - r_loaded * ry, wz - r_loaded * rz
         # velocity of the contact point moving with the upright (non-spinning); for a rigid ring,
         # moving with the belt less its spin; relative to the road surface (a drum moves)
-        vx_, vy_, vz_, ox, oy, oz = _point_velocity(cvel, xpos, xmat, subtree_com, bb if ring else ub, root,
-                                                    omega if ring else 0.0, cx, cy, cz_)
+        vx_, vy_, vz_, ox, oy, oz = _point_velocity(cvel, xpos, xmat, subtree_com, bb if ring else ub,
+                                                    bb if ring else root, omega if ring else 0.0, cx, cy, cz_)
         svx, svz = surface_velocity(cp, cx)
         vx_ -= svx
         vz_ -= svz
@@ -324,41 +336,109 @@ def contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, fr
 
 
 @nb.njit(cache=True, inline="always")
-def _gyro_correction(cii, cfi, xmat, qpos, qvel, qfrc_applied, xfrc_applied):
-    """MuJoCo integrates the spinning belt's gyroscopic moment on its tilt (camber, yaw) explicitly,
-    which excites the forward whirl: unstable above a spin of 75 rad/s at 1 ms (24 m/s on a 0.31 m
-    tire), 45 rad/s at 2 ms. In the complex tilt coordinate z = camber + i yaw the belt is
-        I_bx z'' + (c0 + i L) z' + k0 z = T,   L = I_by Omega,
-    T the tire's moment on the two hinges, k0 and c0 the continuous mode of the joints' k and c at
-    step h (vtr_env.tire.ring.step_mode: the file's with the matched ring). MuJoCo's step, implicit
-    in c, is (I_bx + h c)(v' - v) = h (T - k z - (c + i L) v + D), z' = z + h v'; with the moment
+def _sidewall(cii, cfi, xpos, xmat, cvel, subtree_com, xfrc_applied, wo):
+    """The rigid ring's sidewall between the belt (a body of its own, on world slides and hinges:
+    outside the vehicle's kinematic tree, so out of its constraint solve) and the rim: the belt's
+    deflection against the rim, measured in the non-rotating wheel carrier (as MF-Swift's ring
+    equations, so a steady deflection dissipates nothing), its springs and dampers, applied to the
+    belt and, reversed, to the rim; the deflections go to ``wo`` (W_BELT_*). Call after the tire's
+    loads are on the belt (xfrc_applied).
+
+    With a the rim's spin axis, d the belt's offset from the rim centre and d' its rate in the
+    carrier (angular velocity w_u, the upright's), the force is -K d - C d', K = k_x (1 - a a^T) +
+    k_y a a^T (C alike). The belt's rotation against the rim, theta (world axes), splits into the
+    wind-up theta.a and the tilt tau = theta - (theta.a) a, whose rate in the carrier is
+    (w_b - w_r)_perp - Omega tau x a (Omega the belt's spin). Translation and wind-up take the
+    stiffness and damping matched to the explicit step (RingParameters.for_step); the tilt takes
+    the file's k and c and the moment D below, which also makes MuJoCo's explicit gyroscopic step
+    exact. In the complex tilt z = tau.u + i tau.w (u = a x z_world / |.|, forward; w = u x a) the
+    belt is I_bx z'' + (c + i L) z' + k z = T, L = I_by Omega, T the tire's moment; the explicit
+    step I_bx (v' - v) = h (T - k z - (c + i L) v + D), z' = z + h v', with
         D = alpha (z - T/k) + beta v,
-        alpha = k + (I_bx + h c)(e1 + e2 - 1 - e1 e2) / h^2,  beta = c + i L - (I_bx + h c)(1 - e1 e2) / h,
-    e1, e2 = exp(s h) of the roots s of I_bx s^2 + (c0 + i L) s + k0, the step's poles are exactly
-    e1 and e2 at any spin: both whirl modes keep the gyroscopic ring's frequency and damping (a
-    test), stable at any spin; the static deflection stays T/k. D vanishes without spin."""
-    tv, tq, bb = cii[CI_BELT_TILT_V], cii[CI_BELT_TILT_Q], cii[CI_BELT]
+        alpha = k + I_bx (e1 + e2 - 1 - e1 e2) / h^2,  beta = c + i L - I_bx (1 - e1 e2) / h,
+    e1, e2 = exp(s h) of the roots s of I_bx s^2 + (c + i L) s + k, has exactly the poles e1, e2 at
+    any spin: both whirl modes keep the gyroscopic ring's frequency and damping (a test), stable at
+    any spin, and the static deflection stays T/k."""
+    bb, wb, ub = cii[CI_BELT], cii[CI_WHEEL], cii[CI_UPRIGHT]
+    rw = cii[CI_ROOT]
+    ax, ay, az = xmat[wb, 1], xmat[wb, 4], xmat[wb, 7]
+    # translation: the offset, the rim centre's velocity and the offset's rate in the carrier
+    dx, dy, dz = xpos[bb, 0] - xpos[wb, 0], xpos[bb, 1] - xpos[wb, 1], xpos[bb, 2] - xpos[wb, 2]
+    wx, wy, wz = cvel[wb, 0], cvel[wb, 1], cvel[wb, 2]
+    px, py, pz = xpos[wb, 0] - subtree_com[rw, 0], xpos[wb, 1] - subtree_com[rw, 1], xpos[wb, 2] - subtree_com[rw, 2]
+    ux_, uy_, uz_ = cvel[ub, 0], cvel[ub, 1], cvel[ub, 2]
+    vdx = cvel[bb, 3] - (cvel[wb, 3] + wy * pz - wz * py) - (uy_ * dz - uz_ * dy)
+    vdy = cvel[bb, 4] - (cvel[wb, 4] + wz * px - wx * pz) - (uz_ * dx - ux_ * dz)
+    vdz = cvel[bb, 5] - (cvel[wb, 5] + wx * py - wy * px) - (ux_ * dy - uy_ * dx)
+    da, vda = dx * ax + dy * ay + dz * az, vdx * ax + vdy * ay + vdz * az
+    kx, cx, ky, cy = cfi[CF_RING_KZ], cfi[CF_RING_CX], cfi[CF_RING_KY], cfi[CF_RING_CY]
+    fa = -(ky - kx) * da - (cy - cx) * vda
+    fx = -kx * dx - cx * vdx + fa * ax
+    fy = -kx * dy - cx * vdy + fa * ay
+    fz = -kx * dz - cx * vdz + fa * az
+    # rotation: R_b R_r^T = exp([theta]), theta in world axes
+    r00 = r01 = r02 = r10 = r11 = r12 = r20 = r21 = r22 = 0.0
+    for c in range(3):
+        b0, b1, b2 = xmat[bb, c], xmat[bb, 3 + c], xmat[bb, 6 + c]
+        w0, w1, w2 = xmat[wb, c], xmat[wb, 3 + c], xmat[wb, 6 + c]
+        r00 += b0 * w0
+        r01 += b0 * w1
+        r02 += b0 * w2
+        r10 += b1 * w0
+        r11 += b1 * w1
+        r12 += b1 * w2
+        r20 += b2 * w0
+        r21 += b2 * w1
+        r22 += b2 * w2
+    sx, sy, sz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)
+    sn = math.sqrt(sx * sx + sy * sy + sz * sz)
+    f = math.atan2(sn, 0.5 * (r00 + r11 + r22 - 1.0)) / sn if sn > 1e-12 else 1.0
+    tx, ty, tz = f * sx, f * sy, f * sz
+    wind = tx * ax + ty * ay + tz * az
+    tx, ty, tz = tx - wind * ax, ty - wind * ay, tz - wind * az
+    ox, oy, oz = cvel[bb, 0] - wx, cvel[bb, 1] - wy, cvel[bb, 2] - wz
+    vwind = ox * ax + oy * ay + oz * az
+    spin = (cvel[bb, 0] - ux_) * ax + (cvel[bb, 1] - uy_) * ay + (cvel[bb, 2] - uz_) * az
+    vtx = ox - vwind * ax - spin * (ty * az - tz * ay)
+    vty = oy - vwind * ay - spin * (tz * ax - tx * az)
+    vtz = oz - vwind * az - spin * (tx * ay - ty * ax)
+    # the tilt plane: u forward, w = u x a
+    hn = math.hypot(ax, ay)
+    ex, ey = ay / hn, -ax / hn
+    gx, gy, gz = ey * az, -ex * az, ex * ay - ey * ax
     h, ixx, k, c = cfi[CF_RING_STEP], cfi[CF_BELT_IXX], cfi[CF_TILT_K], cfi[CF_TILT_C]
-    lam = cfi[CF_BELT_IYY] * qvel[cii[CI_BELT_SPIN_V]]
-    b = cfi[CF_TILT_C0] + 1j * lam
-    root = cmath.sqrt(b * b - 4.0 * ixx * cfi[CF_TILT_K0])
+    lam = cfi[CF_BELT_IYY] * spin
+    b = c + 1j * lam
+    root = cmath.sqrt(b * b - 4.0 * ixx * k)
     e1 = cmath.exp((root - b) * (0.5 * h / ixx))
     e2 = cmath.exp((-root - b) * (0.5 * h / ixx))
-    d = ixx + h * c
-    alpha = k + d * (e1 + e2 - 1.0 - e1 * e2) / (h * h)
-    beta = c + 1j * lam - d * (1.0 - e1 * e2) / h
-    # the hinge axes in the world from the belt's frame R = R0 R_x(camber) R_z(yaw) R_y(spin):
-    # camber axis R (cos spin cos yaw, -sin yaw, sin spin cos yaw), yaw axis R (-sin spin, 0, cos spin)
-    st, ct = math.sin(qpos[tq + 2]), math.cos(qpos[tq + 2])
-    sy, cy = math.sin(qpos[tq + 1]), math.cos(qpos[tq + 1])
-    a0, a1, a2 = ct * cy, -sy, st * cy
-    tc = ty = 0.0
-    for r in range(3):
-        tc += xfrc_applied[bb, 3 + r] * (xmat[bb, 3 * r] * a0 + xmat[bb, 3 * r + 1] * a1 + xmat[bb, 3 * r + 2] * a2)
-        ty += xfrc_applied[bb, 3 + r] * (-xmat[bb, 3 * r] * st + xmat[bb, 3 * r + 2] * ct)
-    dm = alpha * ((qpos[tq] - tc / k) + 1j * (qpos[tq + 1] - ty / k)) + beta * (qvel[tv] + 1j * qvel[tv + 1])
-    qfrc_applied[tv] = dm.real
-    qfrc_applied[tv + 1] = dm.imag
+    alpha = k + ixx * (e1 + e2 - 1.0 - e1 * e2) / (h * h)
+    beta = c + 1j * lam - ixx * (1.0 - e1 * e2) / h
+    z = (tx * ex + ty * ey) + 1j * (tx * gx + ty * gy + tz * gz)
+    v = (vtx * ex + vty * ey) + 1j * (vtx * gx + vty * gy + vtz * gz)
+    t_tire = (xfrc_applied[bb, 3] * ex + xfrc_applied[bb, 4] * ey) + 1j * (
+        xfrc_applied[bb, 3] * gx + xfrc_applied[bb, 4] * gy + xfrc_applied[bb, 5] * gz)
+    dm = alpha * (z - t_tire / k) + beta * v - k * z - c * v
+    mw = -cfi[CF_RING_KW] * wind - cfi[CF_RING_CW] * vwind
+    mx = dm.real * ex + dm.imag * gx + mw * ax
+    my = dm.real * ey + dm.imag * gy + mw * ay
+    mz = dm.imag * gz + mw * az
+    xfrc_applied[bb, 0] += fx
+    xfrc_applied[bb, 1] += fy
+    xfrc_applied[bb, 2] += fz
+    xfrc_applied[bb, 3] += mx
+    xfrc_applied[bb, 4] += my
+    xfrc_applied[bb, 5] += mz
+    xfrc_applied[wb, 0], xfrc_applied[wb, 1], xfrc_applied[wb, 2] = -fx, -fy, -fz
+    xfrc_applied[wb, 3] = -mx - (dy * fz - dz * fy)
+    xfrc_applied[wb, 4] = -my - (dz * fx - dx * fz)
+    xfrc_applied[wb, 5] = -mz - (dx * fy - dy * fx)
+    wo[W_BELT_X] = dx * ex + dy * ey
+    wo[W_BELT_Y] = da
+    wo[W_BELT_Z] = dx * gx + dy * gy + dz * gz
+    wo[W_BELT_CAMBER] = z.real
+    wo[W_BELT_YAW] = z.imag
+    wo[W_BELT_WINDUP] = wind
 
 
 @nb.njit(cache=True)
@@ -384,7 +464,7 @@ def load_stage(xpos, xmat, cvel, subtree_com, qpos, qvel, qacc, ctrl, qfrc_appli
         wout[i, W_FX], wout[i, W_FY] = fx, fy
         wout[i, W_MX], wout[i, W_MY], wout[i, W_MZ] = mx, my, mz
         if ci[i, CI_BELT] >= 0:
-            _gyro_correction(ci[i], cf[i], xmat, qpos, qvel, qfrc_applied, xfrc_applied)
+            _sidewall(ci[i], cf[i], xpos, xmat, cvel, subtree_com, xfrc_applied, wout[i])
     # --- suspension: spring, damper, stops, anti-roll bar (force > 0 pushes the wheel down) ---
     for i in range(nc):
         if ci[i, CI_TRAVEL_Q] < 0:      # a linkage corner: its forces come from linkage_forces

@@ -27,7 +27,6 @@ from ..vehicles import VehicleSpec, get_vehicle
 from ..vehicles.spec import G
 from ..tire.base import MAX_STATE, N_IN, N_OUT, TireModel
 from ..tire import make_tire, mf, tire_geometry
-from ..tire.ring import step_mode
 from ..tire.tir import contact_patch
 from . import kernel as K
 from . import native as _native
@@ -131,15 +130,9 @@ class Simulator:
             # spring force relative to the design position: preload + (curve(q) - curve(0))
             self.spring_tab[i, 1, :len(spring)] -= np.interp(0.0, spring[:, 0], spring[:, 1])
             preload = ax.spring.preload
-            if self.ring:
-                tilt = m.joint(f"{c}_belt_camber").id
-                belt = (m.body(f"{c}_belt").id, m.jnt_dofadr[m.joint(f"{c}_belt_spin").id], m.jnt_dofadr[tilt],
-                        m.jnt_qposadr[tilt])
-            else:
-                belt = (-1, -1, -1, -1)
             self.ci[i] = (wheel, up, m.body_rootid[up], travel_q, travel_v,
                           m.jnt_dofadr[spin.id], partner, m.actuator(f"drive_{c}").id, len(spring),
-                          len(damper), 1 if c[1] == "l" else -1, *belt)
+                          len(damper), 1 if c[1] == "l" else -1, m.body(f"{c}_belt").id if self.ring else -1)
             self.cf[i] = (spring_loads[0 if axle == "front" else 1] if preload == "static" else preload,
                           ax.stops.bump_clearance, ax.stops.bump_stiffness, ax.stops.rebound_clearance,
                           ax.stops.rebound_stiffness, ax.anti_roll_bar,
@@ -214,13 +207,12 @@ class Simulator:
                                         values))
 
     def _ring_params(self, timestep: float) -> tuple:
-        """A corner's rigid-ring entries (kernel CF_RING_KZ ... CF_TILT_C0); zeros without a ring."""
+        """A corner's rigid-ring entries (kernel CF_RING_KZ ... CF_BELT_IYY); zeros without a ring."""
         r = self.ring
         if r is None:
-            return 0.0, 0.0, 0.0, 1.0, timestep, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0
-        k0, c0 = step_mode(r.ixx, r.k_tilt, r.c_tilt, timestep)
-        return (r.k_x, r.damp_residual, r.damp_vlow, self.tire.params()[mf.P.VXLOW], timestep, r.ixx, r.iyy,
-                r.k_tilt, r.c_tilt, k0, c0)
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, timestep, 1.0, 0.0
+        return (r.k_x, r.c_x, r.k_y, r.c_y, r.k_windup, r.c_windup, r.k_tilt, r.c_tilt, r.damp_residual,
+                r.damp_vlow, self.tire.params()[mf.P.VXLOW], timestep, r.ixx, r.iyy)
 
     def _contact_params(self) -> np.ndarray:
         """The contact parameter row (vtr_env.sim.contact) of the spec's [tire.contact], for the
@@ -361,10 +353,10 @@ class Simulator:
             r = self._static_radius["front" if c[0] == "f" else "rear"]
             rolling = self.tire.unloaded_radius - (self.tire.unloaded_radius - r) / 3
             d.qvel[dof] = speed / rolling
-            if self.ring is not None:    # the belt spins with the rim, at its static deflection
-                d.qvel[m.jnt_dofadr[m.joint(f"{c}_belt_spin").id]] = speed / rolling
-                fz = 0.5 * axle_loads[0 if c[0] == "f" else 1] - self.ring.mass * G   # the belt's own weight
-                d.qpos[m.jnt_qposadr[m.joint(f"{c}_belt_z").id]] = fz / self.ring.k_x
+        if self.ring is not None:     # each belt on its rim at its static deflection (less its own weight)
+            self._belt_lift = {c: (0.5 * axle_loads[0 if c[0] == "f" else 1] - self.ring.mass * G) / self.ring.k_x
+                               for c in self.corners}
+            self.place_belts()
         self.set_brakes(np.zeros(len(self.corners)))
         self._evaluate()
         # the log starts with the first step, so that state set after reset() is what is logged
@@ -436,6 +428,35 @@ class Simulator:
         if self.kind != "full":
             return float(d.qvel[0])
         return float(d.xmat[ch, [0, 3, 6]] @ d.qvel[0:3])
+
+    def place_belts(self, lift: dict[str, float] | None = None):
+        """Put each rigid-ring belt on its rim, moving with it, raised by ``lift[corner]`` [m] in the
+        wheel plane (the static sidewall deflection; by default the one ``reset`` gives, under the
+        static wheel load); after the vehicle's state is set (the belts are bodies of their own,
+        vtr_env.model.mjcf_builder)."""
+        m, d = self.model, self.data
+        mujoco.mj_fwdPosition(m, d)
+        mujoco.mj_fwdVelocity(m, d)
+        vel = np.zeros(6)
+        for c in self.corners:
+            wb = m.body(f"{c}_wheel").id
+            rot = d.xmat[wb].reshape(3, 3)
+            axis = rot[:, 1]
+            fwd = np.cross(axis, (0.0, 0.0, 1.0))
+            up = np.cross(fwd / np.linalg.norm(fwd), axis)
+            pos = d.xpos[wb] + (self._belt_lift if lift is None else lift).get(c, 0.0) * up
+            # R = R_z(heading) R_x(roll) R_y(spin)
+            roll = math.asin(np.clip(rot[2, 1], -1.0, 1.0))
+            heading = math.atan2(-rot[0, 1], rot[1, 1])
+            spin = math.atan2(-rot[2, 0], rot[2, 2])
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, wb, vel, 0)   # (angular, linear), world
+            ez = np.array([0.0, 0.0, 1.0])
+            ex = np.array([math.cos(heading), math.sin(heading), 0.0])
+            rates = np.linalg.solve(np.column_stack((ez, ex, axis)), vel[:3])
+            q, v = m.jnt_qposadr[m.joint(f"{c}_belt_px").id], m.jnt_dofadr[m.joint(f"{c}_belt_px").id]
+            d.qpos[q:q + 6] = (*pos, heading, roll, spin)
+            d.qvel[v:v + 6] = (*vel[3:], *rates)
+        mujoco.mj_forward(m, d)
 
     def _evaluate(self):
         """mj_forward, with the tire kernel (positions, velocities, forces at the current time)."""

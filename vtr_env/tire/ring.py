@@ -112,27 +112,22 @@ class RingParameters:
     def c_windup(self) -> float:
         return self.damping(self.k_windup, self.iyy, self.damp_windup)
 
-    def joints(self) -> dict[str, tuple[float, float]]:
-        """(stiffness, damping) of the six rim-to-belt connections, keyed by the model's joint or
-        tendon suffix (vtr_env.model.mjcf_builder)."""
-        return {"belt_x": (self.k_x, self.c_x), "belt_z": (self.k_x, self.c_x), "belt_y": (self.k_y, self.c_y),
-                "windup": (self.k_windup, self.c_windup), "belt_camber": (self.k_tilt, self.c_tilt),
-                "belt_yaw": (self.k_tilt, self.c_tilt)}
-
     def for_step(self, h: float) -> "RingParameters":
         """The ring whose modes, integrated by the simulator at step h [s], are the file's.
 
-        MuJoCo's step (implicit in the joints' damping, explicit in their stiffness) turns a belt
-        mode of inertia m, stiffness k and damping c on the fixed rim into v' = (m v - h k q)/(m + h c),
-        q' = q + h v', whose poles r exp(+-i theta) have r^2 = m/(m + h c) and
-        2 r cos(theta) = 1 + r^2 - h^2 k/(m + h c); they are not exp(s h) of the continuous mode
-        s = -zeta w +- i w sqrt(1 - zeta^2) (at 2 ms the 80 Hz mode rings 2.6 % high, its damping
-        ratio 0.0025 low). Matched poles: with r = exp(-zeta w h), theta = w sqrt(1 - zeta^2) h,
-            c/m = (r^-2 - 1)/h,   k/m = (1 + r^2 - 2 r cos(theta)) / (r^2 h^2),
-        the frequencies and damping ratios returned are those of this k and c, so that the free
-        decay in the simulator has the file's FREQ_* and DAMP_* at any step (at 1 ms the stiffness
-        changes by 0.1 %, at 2 ms by 4.4 % for 80 Hz). The residual (contact-patch) stiffnesses are
-        derived from these sidewall stiffnesses, so the tire's overall stiffnesses stay the file's."""
+        The simulator applies the sidewall explicitly (vtr_env.sim.kernel._sidewall): a belt mode
+        of inertia m, stiffness k and damping c on the fixed rim steps as v' = v - h (k q + c v)/m,
+        q' = q + h v', whose poles r exp(+-i theta) have r^2 = 1 - h c/m and
+        2 r cos(theta) = 2 - h c/m - h^2 k/m; they are not exp(s h) of the continuous mode
+        s = -zeta w +- i w sqrt(1 - zeta^2) (the 80 Hz mode rings 2.2 % high at 1 ms, 7.2 % at 2 ms). Matched poles:
+        with r = exp(-zeta w h), theta = w sqrt(1 - zeta^2) h,
+            c/m = (1 - r^2)/h,   k/m = (1 + r^2 - 2 r cos(theta)) / h^2,
+        the frequencies and damping ratios returned are those of this k and c (translation and
+        wind-up; the tilt's stay the file's, the kernel matches them with the spinning belt's
+        gyroscopic coupling), so that the free decay in the simulator has the file's FREQ_* and
+        DAMP_* at any step (the stiffness falls by 4.0 % at 1 ms and 11.7 % at 2 ms for 80 Hz). The
+        residual (contact-patch) stiffnesses are derived from these sidewall stiffnesses, so the
+        tire's overall stiffnesses stay the file's."""
         if not 0.0 < h <= 0.01:
             raise ValueError(f"timestep {h} s is outside 0 .. 0.01 s")
         modes = {}
@@ -142,32 +137,18 @@ class RingParameters:
             if w * h > MAX_MODE_STEP:
                 raise ValueError(f"timestep {h} s: the rigid ring's FREQ_{name.upper()} = {f:g} Hz needs a step of at "
                                  f"most {MAX_MODE_STEP / w:.3g} s (omega h <= {MAX_MODE_STEP})")
+            if name == "yaw":
+                continue
             r = math.exp(-zeta * w * h)
             theta = w * math.sqrt(1.0 - zeta * zeta) * h
-            c_m = (1.0 / (r * r) - 1.0) / h
-            k_m = (1.0 + r * r - 2.0 * r * math.cos(theta)) / (r * r * h * h)
+            c_m = (1.0 - r * r) / h
+            k_m = (1.0 + r * r - 2.0 * r * math.cos(theta)) / (h * h)
             modes[f"freq_{name}"] = math.sqrt(k_m) / (2.0 * math.pi)
             modes[f"damp_{name}"] = c_m / (2.0 * math.sqrt(k_m))
         return replace(self, step=h, **modes)
 
 
-def step_mode(inertia: float, k: float, c: float, h: float) -> tuple[float, float]:
-    """(stiffness, damping) of the continuous mode whose poles exp(s h) MuJoCo's step of a joint of
-    inertia m, stiffness k and damping c has (RingParameters.for_step, inverted): with
-    r^2 = m/(m + h c) and 2 r cos(theta) = 1 + r^2 - h^2 k/(m + h c), s = (ln r +- i theta)/h, so
-    c0 = -2 m ln(r)/h and k0 = m (ln(r)^2 + theta^2)/h^2. For a mode matched by for_step these are
-    the file's; the spinning belt's gyroscopic step correction (vtr_env.sim.kernel) puts its whirl
-    poles on this mode's."""
-    d = inertia + h * c
-    r2 = inertia / d
-    cos_theta = (1.0 + r2 - h * h * k / d) / (2.0 * math.sqrt(r2))
-    if not -1.0 < cos_theta < 1.0:
-        raise ValueError(f"step_mode: k {k:g}, c {c:g} at step {h:g} s has no oscillating discrete mode")
-    ln_r, theta = 0.5 * math.log(r2), math.acos(cos_theta)
-    return inertia * (ln_r * ln_r + theta * theta) / (h * h), -2.0 * inertia * ln_r / h
-
-
-MAX_MODE_STEP = 1.5   # [rad] largest omega h of a belt mode at the simulator's step (explicit stiffness: < 2)
+MAX_MODE_STEP = 1.5   # [rad] largest omega h of a belt mode at the simulator's step (explicit: < 2)
 
 
 def _positive(tir: TirFile, key: str) -> float:
