@@ -7,7 +7,9 @@ The default --timestep is the ring's step, 2 ms (the simulator's own default is 
 modes on the road (up to 109 Hz for this file) need omega h <= 1.5, 2.2 ms; at 2 ms the free decay
 gives the file's modes within 0.01 % and ISO 4138 / ISO 7401 match the plain tire
 (tests/test_tire_ring.py).
-Bare: the same MJCF stepped with mj_step and no tire callback for its data. Prints
+Bare: the same MJCF stepped with mj_step and no tire callback for its data (for the ring model
+that leaves out the sidewall too: the belts are bodies of their own, held to the rims by the
+kernel). Prints
 steps/s of CPU time (one core), the ratio to the model's own bare mj_step and the real-time
 factor; the jobs in turn in each of --repeat rounds, the best round each.
 """

@@ -95,9 +95,9 @@ KICKS = {"belt_x": "belt_px", "belt_z": "belt_pz", "belt_y": "belt_py", "belt_ca
                                                  ("belt_windup", "FREQ_WINDUP", "DAMP_WINDUP")])
 def test_free_decay_on_a_fixed_rim_gives_the_files_frequency_and_damping(channel, freq, damp, step):
     """Kick the belt, fit the decay of its deflection: the undamped frequency within 2 % of FREQ_*
-    (the stated requirement; the modes matched to the step give it within 0.1 % at 1 and 2 ms, where
-    the unmatched explicit step is 2.2 % and 7.2 % off for 80 Hz) and the damping ratio within 0.0005
-    of DAMP_*."""
+    (the stated requirement; the modes matched to the step give it within 0.01 % at 1 and 2 ms,
+    measured 4e-8, where the unmatched explicit step is 2.2 % and 7.2 % off for 80 Hz) and the
+    damping ratio within 0.0001 of DAMP_*."""
     g = read_tir(BOOK).params
     sim = fixed_rim(BOOK, timestep=step)
     m = sim.model
@@ -105,8 +105,8 @@ def test_free_decay_on_a_fixed_rim_gives_the_files_frequency_and_damping(channel
     sim.step(round(0.3 / step))
     rec = sim.recording()
     (f, zeta), = free_decay_modes(rec.time, rec[f"{channel}_fl"])
-    assert f == pytest.approx(g[freq], rel=0.001)
-    assert zeta == pytest.approx(g[damp], abs=0.0005)
+    assert f == pytest.approx(g[freq], rel=1e-4)
+    assert zeta == pytest.approx(g[damp], abs=1e-4)
 
 
 @pytest.mark.parametrize("step", [1e-4, STEP, RING_STEP, 2.5e-3])
@@ -147,9 +147,9 @@ def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring(step, 
     """On a rim spinning at Omega the tilt (camber + i yaw) splits into forward and backward whirl:
     I_bx s^2 + (c + i I_by Omega) s + k = 0 (rigid rotor, isotropic support). With the gyroscopic
     step correction the simulator's poles are exp(s h) of these roots at any spin and step: both
-    whirls within 0.1 % and their damping within 0.0002 at 100 rad/s (113 km/h on this tire) and
-    400 rad/s (a wheel spinning up), 1 and 2 ms (measured: to 1e-5). Without it the step is unstable
-    above 75 rad/s at 1 ms; a first-order (mid-velocity) correction is unstable at 400 rad/s, 2 ms."""
+    whirls within 0.01 % and their damping within 0.0001 at 100 rad/s (113 km/h on this tire) and
+    400 rad/s (a wheel spinning up), 1 and 2 ms (measured: to 1e-9). Without it the explicit step is
+    unstable above 73 rad/s at 1 ms and 38 rad/s at 2 ms."""
     r = ring_parameters(read_tir(BOOK))
     sim = fixed_rim(BOOK, timestep=step, spin=omega)
     m = sim.model
@@ -162,8 +162,22 @@ def test_spinning_belt_whirls_forward_and_backward_as_the_gyroscopic_ring(step, 
     expected = sorted((-abs(s) / (2 * math.pi) if s.imag < 0 else abs(s) / (2 * math.pi), -s.real / abs(s))
                       for s in roots)
     for (f, z), (fe, ze) in zip(measured, expected, strict=True):
-        assert f == pytest.approx(fe, rel=0.001) and z == pytest.approx(ze, abs=0.0002)
+        assert f == pytest.approx(fe, rel=1e-4) and z == pytest.approx(ze, abs=1e-4)
     assert expected[0][0] < -55 and 0 < expected[1][0] < 45     # forward up from 50 Hz, backward down
+
+
+def test_the_belts_stay_out_of_the_vehicles_constraint_solve():
+    """Each belt is a kinematic tree of its own, so MuJoCo's constraint island (the suspension's and
+    steering's equality constraints) holds only the vehicle's degrees of freedom, as without rings:
+    the ring's cost (benchmarks/bench_ring.py)."""
+    sims = {dyn: Simulator(ring_vehicle(dyn), timestep=RING_STEP) for dyn in ("plain", "rigid-ring")}
+    for sim in sims.values():
+        sim.reset(speed=20.0)
+        sim.step(10)
+    plain, ring = sims["plain"], sims["rigid-ring"]
+    assert ring.model.nv == plain.model.nv + 24 and ring.model.ntree == 5
+    assert ring.data.nisland == plain.data.nisland == 1
+    assert ring.data.island_nv[0] == plain.data.island_nv[0] == plain.model.nv
 
 
 @pytest.mark.parametrize("step", [STEP, RING_STEP])
