@@ -360,16 +360,15 @@ def _sidewall(cii, cfi, xpos, xmat, cvel, subtree_com, xfrc_applied, wo):
     any spin: both whirl modes keep the gyroscopic ring's frequency and damping (a test), stable at
     any spin, and the static deflection stays T/k."""
     bb, wb, ub = cii[CI_BELT], cii[CI_WHEEL], cii[CI_UPRIGHT]
-    rw = cii[CI_ROOT]
     ax, ay, az = xmat[wb, 1], xmat[wb, 4], xmat[wb, 7]
     # translation: the offset, the rim centre's velocity and the offset's rate in the carrier
     dx, dy, dz = xpos[bb, 0] - xpos[wb, 0], xpos[bb, 1] - xpos[wb, 1], xpos[bb, 2] - xpos[wb, 2]
-    wx, wy, wz = cvel[wb, 0], cvel[wb, 1], cvel[wb, 2]
-    px, py, pz = xpos[wb, 0] - subtree_com[rw, 0], xpos[wb, 1] - subtree_com[rw, 1], xpos[wb, 2] - subtree_com[rw, 2]
+    rvx, rvy, rvz, wx, wy, wz = _point_velocity(cvel, xpos, xmat, subtree_com, wb, cii[CI_ROOT], 0.0,
+                                                xpos[wb, 0], xpos[wb, 1], xpos[wb, 2])
     ux_, uy_, uz_ = cvel[ub, 0], cvel[ub, 1], cvel[ub, 2]
-    vdx = cvel[bb, 3] - (cvel[wb, 3] + wy * pz - wz * py) - (uy_ * dz - uz_ * dy)
-    vdy = cvel[bb, 4] - (cvel[wb, 4] + wz * px - wx * pz) - (uz_ * dx - ux_ * dz)
-    vdz = cvel[bb, 5] - (cvel[wb, 5] + wx * py - wy * px) - (ux_ * dy - uy_ * dx)
+    vdx = cvel[bb, 3] - rvx - (uy_ * dz - uz_ * dy)     # the belt's centre is its subtree's com
+    vdy = cvel[bb, 4] - rvy - (uz_ * dx - ux_ * dz)
+    vdz = cvel[bb, 5] - rvz - (ux_ * dy - uy_ * dx)
     da, vda = dx * ax + dy * ay + dz * az, vdx * ax + vdy * ay + vdz * az
     kx, cx, ky, cy = cfi[CF_RING_KZ], cfi[CF_RING_CX], cfi[CF_RING_KY], cfi[CF_RING_CY]
     fa = -(ky - kx) * da - (cy - cx) * vda

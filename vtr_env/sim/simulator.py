@@ -434,6 +434,8 @@ class Simulator:
         wheel plane (the static sidewall deflection; by default the one ``reset`` gives, under the
         static wheel load); after the vehicle's state is set (the belts are bodies of their own,
         vtr_env.model.mjcf_builder)."""
+        if self.ring is None:
+            return
         m, d = self.model, self.data
         mujoco.mj_fwdPosition(m, d)
         mujoco.mj_fwdVelocity(m, d)
