@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..sim.channels import engine_speed
 from .sources import (aero, cavity_frequency, cnossos_propulsion, cnossos_rolling, engine_orders, energy_sum,
                       motor_orders, octaves_to_thirds, squeal, texture_tyre_road)
 from .synthesis import BANDS, Source, Tone
@@ -55,20 +56,9 @@ def acoustics_for(spec) -> VehicleAcoustics:
     return VEHICLE_ACOUSTICS.get(spec.name, VehicleAcoustics())
 
 
-def engine_speed(rec, spec) -> np.ndarray:
-    """Engine or motor speed [rpm] from the driven wheels' spin, the gear and the ratios."""
-    dl = spec.driveline
-    spin = rec.wheel("spin")
-    corners = rec.meta["corners"]
-    driven = [i for i, c in enumerate(corners) if dl.layout == "awd" or (c[0] == "f") == (dl.layout == "fwd")]
-    w = np.mean(np.abs(spin[:, driven]), axis=1)
-    if dl.motor is not None:
-        ratio = np.full(len(w), dl.motor.gear_ratio)
-    else:
-        e = dl.engine
-        gear = np.clip(np.round(rec["gear"]).astype(int), 1, len(e.gear_ratios))
-        ratio = np.asarray(e.gear_ratios)[gear - 1] * e.final_drive
-    return w * ratio * 60 / (2 * np.pi)
+def engine_rpm(rec, spec) -> np.ndarray:
+    """Engine or motor speed [rpm] (vtr_env.sim.channels.engine_speed)."""
+    return engine_speed(rec, spec) * 60 / (2 * np.pi)
 
 
 def _body_point(rec, offset, height):
@@ -141,7 +131,7 @@ def vehicle_sources(rec, spec, *, tyre_model: str = "cnossos", texture=None, tem
                 tones.append(Tone(f, lv, f"squeal_{i + 1}"))
         out.append(Source(f"tyre_{c}", "tyre", t, pos, lw, tones))
     if engine_on:
-        rpm = engine_speed(rec, spec)[sel]
+        rpm = engine_rpm(rec, spec)[sel]
         thr = rec["throttle"][sel]
         prop = octaves_to_thirds(cnossos_propulsion(v_lim, ac.cnossos_category))
         prop += 10 * np.log10(0.3 + 0.7 * np.clip(thr, 0, 1))[:, None]      # load: -5 dB coasting in gear
@@ -162,5 +152,5 @@ def total_power_a(sources: list[Source]) -> np.ndarray:
     return 10 * np.log10(np.sum([np.sum(10 ** (x / 10), axis=1) for x in tot], axis=0))
 
 
-__all__ = ["VehicleAcoustics", "VEHICLE_ACOUSTICS", "acoustics_for", "engine_speed", "vehicle_sources",
+__all__ = ["VehicleAcoustics", "VEHICLE_ACOUSTICS", "acoustics_for", "engine_rpm", "vehicle_sources",
            "total_power_a", "energy_sum"]

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..sim.channels import engine_speed  # noqa: F401  (the NVH scenarios' engine speed)
 from .modal import ENGINE_MOUNTS, ModalModel
 from .receivers import finish_receivers
 from .tpa import synthesize
@@ -33,18 +34,6 @@ def crank_angle(omega, fs: float) -> np.ndarray:
     """Crank angle [rad] from the engine speed [rad/s] sampled at fs [Hz] (trapezoidal)."""
     w = np.asarray(omega, dtype=float)
     return np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) / fs)])
-
-
-def engine_speed(rec, spec) -> np.ndarray:
-    """Engine (or motor) speed [rad/s]: the driven wheels' mean spin through the gear and final drive."""
-    dl = spec.driveline
-    share = dl.front_share()
-    w = share * 0.5 * (rec["spin_fl"] + rec["spin_fr"]) + (1 - share) * 0.5 * (rec["spin_rl"] + rec["spin_rr"])
-    if dl.engine is not None:
-        ratios = np.array(dl.engine.gear_ratios) * dl.engine.final_drive
-        gear = np.clip(np.round(rec["gear"]).astype(int) - 1, 0, len(ratios) - 1)
-        return np.abs(w) * ratios[gear]
-    return np.abs(w) * dl.motor.gear_ratio
 
 
 def engine_torque(rec, spec) -> np.ndarray:

@@ -85,6 +85,19 @@ def _quat_to_rot(q):
         np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
 
 
+def engine_speed(rec: Recording, spec) -> np.ndarray:
+    """Engine (or motor) speed [rad/s] of a run, as the kernel's driveline sets it: the driven
+    wheels' spin (weighted by their torque shares) through the gear and the final drive."""
+    dl = spec.driveline
+    front = dl.front_share()
+    corners = rec.meta["corners"]
+    share = np.array([front if c[0] == "f" else 1.0 - front for c in corners])
+    w = np.abs(rec.wheel("spin") @ share / share.sum())
+    if dl.engine is None:
+        return w * dl.motor.gear_ratio
+    ratios = np.array(dl.engine.gear_ratios) * dl.engine.final_drive
+    return w * ratios[np.clip(np.round(rec["gear"]).astype(int) - 1, 0, len(ratios) - 1)]
+
 def channels_from_rows(rows: np.ndarray, meta: dict, final_qacc: np.ndarray) -> Recording:
     """Channels from log rows (n, row_len). The kernel logs each step's qacc with the next row
     (accelerations are computed after the callback), so they are shifted back by one here and
