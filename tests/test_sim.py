@@ -178,13 +178,13 @@ def test_engine_shifts_up_under_throttle():
 
 
 
-@pytest.mark.parametrize("vehicle", ["sedan", "suv"])
+@pytest.mark.parametrize("vehicle", ["sedan", "hmmwv", "chrono_sedan"])
 def test_engine_speed_of_a_run_is_the_one_the_driveline_used(vehicle):
-    """sim.channels.engine_speed (the NVH and noise scenarios' engine speed) is the speed the
-    kernel read the torque curve at: in every gear of a full-throttle run the wheels' drive
-    torques sum to throttle x curve(engine speed) x gear x final drive x efficiency (rear drive
-    and 4x4 with its torque split alike)."""
-    from vtr_env.sim.channels import engine_speed
+    """The ``engine_speed`` channel (the NVH and noise scenarios' engine speed) is the speed the
+    kernel read the torque curve at: in every gear of a 70 % throttle run the wheels' drive
+    torques sum to throttle x curve(engine speed) x gear x final drive x efficiency (rear, all-wheel
+    and front drive), and without a
+    torque converter the engine speed is the driven wheels' spin through the gear and final drive."""
     sim = Simulator(vehicle)
     spec = sim.spec
     sim.reset(speed=3.0)
@@ -195,11 +195,14 @@ def test_engine_speed_of_a_run_is_the_one_the_driveline_used(vehicle):
     curve = np.array(e.torque_curve)
     gear = np.round(rec["gear"]).astype(int)
     ratio = np.array(e.gear_ratios)[gear - 1] * e.final_drive
-    expected = 0.7 * np.interp(engine_speed(rec, spec), curve[:, 0], curve[:, 1]) * ratio * spec.driveline.efficiency
+    expected = 0.7 * np.interp(rec["engine_speed"], curve[:, 0], curve[:, 1]) * ratio * spec.driveline.efficiency
     total = sum(rec[f"drive_torque_{c}"] for c in sim.corners)
     steady = np.r_[False, gear[1:] == gear[:-1]]          # the step after a shift reads the new gear
     assert len(set(gear)) >= 2
     np.testing.assert_allclose(total[steady], expected[steady], rtol=1e-9, atol=1e-6)
+    front = spec.driveline.front_share()
+    share = np.array([front if c[0] == "f" else 1 - front for c in sim.corners])
+    np.testing.assert_allclose(rec["engine_speed"], np.abs(rec.wheel("spin") @ share / share.sum()) * ratio, rtol=1e-9)
 
 def test_rollout_runs_the_native_kernel_in_threads():
     """mujoco.rollout calls mjcb_control; the tire kernel then runs natively for registered data."""

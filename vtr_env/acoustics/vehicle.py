@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..sim.channels import engine_speed
 from .sources import (aero, cavity_frequency, cnossos_propulsion, cnossos_rolling, engine_orders, energy_sum,
                       motor_orders, octaves_to_thirds, squeal, texture_tyre_road)
 from .synthesis import BANDS, Source, Tone
@@ -56,9 +55,9 @@ def acoustics_for(spec) -> VehicleAcoustics:
     return VEHICLE_ACOUSTICS.get(spec.name, VehicleAcoustics())
 
 
-def engine_rpm(rec, spec) -> np.ndarray:
-    """Engine or motor speed [rpm] (vtr_env.sim.channels.engine_speed)."""
-    return engine_speed(rec, spec) * 60 / (2 * np.pi)
+def engine_rpm(rec) -> np.ndarray:
+    """Engine or motor speed [rpm] of a run (its ``engine_speed`` channel: what the driveline used)."""
+    return rec["engine_speed"] * 60 / (2 * np.pi)
 
 
 def _body_point(rec, offset, height):
@@ -131,7 +130,7 @@ def vehicle_sources(rec, spec, *, tyre_model: str = "cnossos", texture=None, tem
                 tones.append(Tone(f, lv, f"squeal_{i + 1}"))
         out.append(Source(f"tyre_{c}", "tyre", t, pos, lw, tones))
     if engine_on:
-        rpm = engine_rpm(rec, spec)[sel]
+        rpm = engine_rpm(rec)[sel]
         thr = rec["throttle"][sel]
         prop = octaves_to_thirds(cnossos_propulsion(v_lim, ac.cnossos_category))
         prop += 10 * np.log10(0.3 + 0.7 * np.clip(thr, 0, 1))[:, None]      # load: -5 dB coasting in gear

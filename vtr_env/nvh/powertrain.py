@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..sim.channels import engine_speed  # noqa: F401  (the NVH scenarios' engine speed)
 from .modal import ENGINE_MOUNTS, ModalModel
 from .receivers import finish_receivers
 from .tpa import synthesize
@@ -38,7 +37,8 @@ def crank_angle(omega, fs: float) -> np.ndarray:
 
 def engine_torque(rec, spec) -> np.ndarray:
     """Mean engine (source) torque [N m] of a run: the driven wheels' torque back through the
-    gear, final drive and efficiency."""
+    gear, final drive and efficiency (behind a torque converter: its turbine's, the engine's times
+    the converter's torque ratio)."""
     dl = spec.driveline
     wheels = sum(rec[f"drive_torque_{c}"] for c in ("fl", "fr", "rl", "rr"))
     if dl.engine is not None:
@@ -72,4 +72,4 @@ def powertrain_receivers(model: ModalModel, body, omega, torque, fs: float, idle
     return finish_receivers(points, fs, body)
 
 
-__all__ = ["firing_order", "crank_angle", "engine_speed", "engine_torque", "engine_mount_forces", "powertrain_receivers"]
+__all__ = ["firing_order", "crank_angle", "engine_torque", "engine_mount_forces", "powertrain_receivers"]

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..analysis import spectra
 from .modal import MOUNTS, vehicle_modal_model
-from .powertrain import crank_angle, engine_speed, engine_torque, powertrain_receivers
+from .powertrain import crank_angle, engine_torque, powertrain_receivers
 from .receivers import RECEIVER_UNITS, receiver_signals
 from .tpa import path_contributions
 from .uff import frf_set_from_model, read_frf58
@@ -180,7 +180,7 @@ def nvh_report(run_dir: str | Path, frf: str | Path | None = None) -> dict:
     plt.close(fig)
 
     # order cuts
-    omega = engine_speed(rec, spec)
+    omega = rec["engine_speed"]
     order_note = None
     moving = omega[settle]
     if moving.size and moving.max() > 1.2 * max(moving.min(), 1e-9) and moving.min() > 10.0:

@@ -78,7 +78,7 @@ def powertrain(page, runs):
     """Run-up: the firing order's amplitude at each receiver against engine speed (order cut),
     its peak marked; idle: the receivers' spectra with the firing frequency."""
     from ..nvh.modal import vehicle_modal_model
-    from ..nvh.powertrain import crank_angle, engine_speed, engine_torque, firing_order, powertrain_receivers
+    from ..nvh.powertrain import crank_angle, engine_torque, firing_order, powertrain_receivers
     from ..nvh.receivers import RECEIVER_UNITS
     from ..nvh.report import order_cut
     signals, idle = [], runs[0].param("mode") == "idle"
@@ -86,7 +86,7 @@ def powertrain(page, runs):
         spec, rec = run.spec, run.rec
         model = vehicle_modal_model(spec)
         free = model.with_rigid_body(spec.chassis.sprung_mass, spec.chassis.inertia[0][0], spec.chassis.inertia[1][1])
-        omega = np.full(len(rec), spec.body_modes.engine.idle_speed) if idle else engine_speed(rec, spec)
+        omega = np.full(len(rec), spec.body_modes.engine.idle_speed) if idle else rec["engine_speed"]
         torque = np.zeros(len(rec)) if idle else engine_torque(rec, spec)
         signals.append((powertrain_receivers(model, spec.body_modes, omega, torque, run.fs, idle=idle, free_body=free),
                         omega))

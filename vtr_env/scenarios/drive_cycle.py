@@ -79,7 +79,7 @@ class DriveCycle(Scenario):
         driver = SpeedController(0.0, kp=0.8, ki=0.4)
         ev = EVController(sim, torque_vectoring=False) if sim.spec.electric is not None else None
         m = sim.model
-        base = 1 + m.nq + 2 * m.nv + m.nu + K.N_CTL + 1
+        base = K.log_wheel_offset(m.nq, m.nv, m.nu)
         nc = len(sim.corners)
         cols = {k: [base + i * K.N_WO + w for i in range(nc)] for k, w in
                 (("my", K.W_MY), ("omega", K.W_OMEGA), ("vx", K.W_VX), ("drive", K.W_DRIVE))}

@@ -354,7 +354,7 @@ class AccelerationPassBy(_Noise):
             self._outputs["wav"][f"exterior_{kind}"] = res[side][0]
             self._outputs["level"][f"exterior_{kind}"] = (t, res[side][1])
             if kind == "wot":
-                self._outputs["campbell"] = (res[side][0], rec.time, engine_rpm(rec, sim.spec))
+                self._outputs["campbell"] = (res[side][0], rec.time, engine_rpm(rec))
         self._runs = out
         self._length = length
 
@@ -454,7 +454,7 @@ class InteriorNoise(_Noise):
         slope = level_slope(vt, la, fs)[0]
         self._outputs = {"wav": {"interior": p}, "level": {"interior": (t, la)},
                          "bands_vs_speed": (np.array(vs), nominal, np.array(rows)),
-                         "campbell": (p, rec.time, engine_rpm(rec, spec))}
+                         "campbell": (p, rec.time, engine_rpm(rec))}
         m = {"L_A_at_start": la_at(vt[skip]), "L_A_at_reference": la_at(self.reference_speed),
              "L_A_at_end": la_at(vt[-1]), "L_A_slope": slope}
         i = int(np.argmin(np.abs(vt - self.reference_speed)))

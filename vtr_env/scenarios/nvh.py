@@ -32,7 +32,7 @@ import numpy as np
 
 from ..analysis import comfort, spectra
 from ..nvh.modal import MOUNTS, mode_joint, vehicle_modal_model
-from ..nvh.powertrain import crank_angle, engine_speed, engine_torque, firing_order, powertrain_receivers
+from ..nvh.powertrain import crank_angle, engine_torque, firing_order, powertrain_receivers
 from ..nvh.receivers import RECEIVER_UNITS, RECEIVER_WEIGHTING, receiver_signals
 from ..road import Cleat, Surface, iso8608_profile
 from .base import Scenario, param
@@ -316,7 +316,7 @@ class Powertrain(Scenario):
                     out[f"{r}_idle_amplitude"] = float(np.sqrt(2.0) * spectra.rms(sig[r][sel]))
             return out
         from ..nvh.report import order_cut
-        omega = engine_speed(rec, spec)
+        omega = rec["engine_speed"]
         sig = powertrain_receivers(model, body, omega, engine_torque(rec, spec), fs, free_body=free)
         theta = crank_angle(omega, fs)
         rpm = omega * 60 / (2 * np.pi)

@@ -85,19 +85,6 @@ def _quat_to_rot(q):
         np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
 
 
-def engine_speed(rec: Recording, spec) -> np.ndarray:
-    """Engine (or motor) speed [rad/s] of a run, as the kernel's driveline sets it: the driven
-    wheels' spin (weighted by their torque shares) through the gear and the final drive."""
-    dl = spec.driveline
-    front = dl.front_share()
-    corners = rec.meta["corners"]
-    share = np.array([front if c[0] == "f" else 1.0 - front for c in corners])
-    w = np.abs(rec.wheel("spin") @ share / share.sum())
-    if dl.engine is None:
-        return w * dl.motor.gear_ratio
-    ratios = np.array(dl.engine.gear_ratios) * dl.engine.final_drive
-    return w * ratios[np.clip(np.round(rec["gear"]).astype(int) - 1, 0, len(ratios) - 1)]
-
 def channels_from_rows(rows: np.ndarray, meta: dict, final_qacc: np.ndarray) -> Recording:
     """Channels from log rows (n, row_len). The kernel logs each step's qacc with the next row
     (accelerations are computed after the callback), so they are shifted back by one here and
@@ -111,7 +98,7 @@ def channels_from_rows(rows: np.ndarray, meta: dict, final_qacc: np.ndarray) -> 
     o_u = 1 + nq + 2 * nv
     o_ctl = o_u + nu
     o_gear = o_ctl + K.N_CTL
-    o_w = o_gear + 1
+    o_w = K.log_wheel_offset(nq, nv, nu)
     qpos, qvel = cols[o_q:o_q + nq], cols[o_v:o_v + nv]
     acc = np.empty((nv, rows.shape[0]))
     acc[:, :-1] = cols[o_a:o_a + nv, 1:]
@@ -158,6 +145,7 @@ def channels_from_rows(rows: np.ndarray, meta: dict, final_qacc: np.ndarray) -> 
         put("steering_wheel_command", cols[o_u + m.actuator("steer").id] * st.rack_gain * st.ratio, "rad")
     put("throttle", cols[o_ctl + K.CTL_THROTTLE], "-")
     put("gear", cols[o_gear] + 1, "-")
+    put("engine_speed", cols[o_gear + 1], "rad/s")
     for i, c in enumerate(corners):
         put(f"brake_torque_{c}", cols[o_ctl + K.CTL_BRAKE + i], "N m")
         put(f"suspension_actuator_{c}", cols[o_u + m.actuator(f"susp_{c}").id], "N")

@@ -75,8 +75,11 @@ N_CF = CF_CONTACT + N_CP + 25   # CF_HYDROPLANING: the tire's hydroplaning const
 VI_CHASSIS, VI_ROOT, VI_NGEARS, VI_NSRC, VI_TIRE_MODEL = range(5)
 N_VI = 5
 # vehicle float parameters
-VF_DRAG, VF_LIFT_F, VF_LIFT_R, VF_X_F, VF_X_R, VF_FINAL, VF_EFF, VF_UP, VF_DOWN = range(9)
-N_VF = 9
+# (VF_TC_*: the torque converter, VF_TC_K = 0 without one: capacity factor at stall [rad/s/sqrt(N m)],
+# stall torque ratio, coupling speed ratio, engine and pump inertia [kg m^2], idle speed [rad/s])
+(VF_DRAG, VF_LIFT_F, VF_LIFT_R, VF_X_F, VF_X_R, VF_FINAL, VF_EFF, VF_UP, VF_DOWN, VF_TC_K, VF_TC_TR0,
+ VF_TC_SRC, VF_TC_INERTIA, VF_TC_IDLE) = range(14)
+N_VF = 14
 # controls
 CTL_THROTTLE = 0
 CTL_EXTRA_DRIVE = 1      # 4 entries: extra torque per wheel [N m]
@@ -84,8 +87,9 @@ CTL_WRENCH = 5           # 6 entries: external force/torque on the chassis CG, w
 CTL_BRAKE = 11           # 4 entries: brake torque per wheel [N m] (applied as joint friction; logged here)
 N_CTL = 15
 # vehicle state
-VS_T_LAST, VS_GEAR, VS_STATUS, VS_STATUS_CORNER, VS_LOG_N, VS_STATUS_TIME = range(6)
-N_VS = 6
+# (VS_ENGINE: the engine's speed [rad/s], a state with a torque converter, else the gearbox input's)
+VS_T_LAST, VS_GEAR, VS_STATUS, VS_STATUS_CORNER, VS_LOG_N, VS_STATUS_TIME, VS_ENGINE = range(7)
+N_VS = 7
 # status codes
 OK, NAN_STATE, WHEEL_THROUGH_ROAD, MUJOCO_RESET = 0, 1, 2, 3
 STATUS_TEXT = {NAN_STATE: "state became NaN or infinite (the simulation diverged)",
@@ -440,6 +444,38 @@ def _sidewall(cii, cfi, xpos, xmat, cvel, subtree_com, xfrc_applied, wo):
     wo[W_BELT_WINDUP] = wind
 
 
+@nb.njit(cache=True, inline="always")
+def _torque_converter(vf, src, nsrc, throttle, w_turbine, dt, advanced, vstate):
+    """The turbine torque [N m] of a torque converter (vtr_env.vehicles.spec.TorqueConverter) at
+    turbine speed ``w_turbine`` [rad/s], and one explicit step of the engine's speed w_e (VS_ENGINE):
+    I_e dw_e/dt = |throttle| T_e(w_e) - T_p, held at the idle speed from below (the idle governor).
+    Speed ratio SR = w_t / w_e: below the coupling ratio SR_c the converter multiplies the pump
+    torque T_p = (w_e / K)^2 by TR0 + (1 - TR0) SR / SR_c (K the capacity factor at stall, TR0 the
+    stall torque ratio); above it it is a fluid coupling (TR = 1) whose torque falls linearly to 0
+    at SR = 1; the turbine overrunning the pump (SR > 1) drives it back alike (engine braking). A
+    negative throttle (reverse) reverses the turbine torque."""
+    we = vstate[VS_ENGINE]
+    if we <= 0.0:              # a fresh start (reset, or the state set back): the engine turns with the gearbox
+        we = w_turbine
+    we = max(we, vf[VF_TC_IDLE])
+    sr = w_turbine / we
+    src_ = vf[VF_TC_SRC]
+    tr = 1.0
+    if sr < src_:
+        cap = 1.0
+        tr = vf[VF_TC_TR0] + (1.0 - vf[VF_TC_TR0]) * sr / src_
+    elif sr < 1.0:
+        cap = (1.0 - sr) / (1.0 - src_)
+    else:
+        cap = -min((sr - 1.0) / (1.0 - src_), 1.0)
+    t_pump = cap * (we / vf[VF_TC_K]) ** 2
+    if advanced and dt > 0.0:
+        t_eng = abs(throttle) * _interp_clamped(src, nsrc, we)
+        we = max(we + dt * (t_eng - t_pump) / vf[VF_TC_INERTIA], vf[VF_TC_IDLE])
+    vstate[VS_ENGINE] = we
+    return -tr * t_pump if throttle < 0.0 else tr * t_pump
+
+
 @nb.njit(cache=True)
 def load_stage(xpos, xmat, cvel, subtree_com, qpos, qvel, qacc, ctrl, qfrc_applied, xfrc_applied,
                ci, cf, spring_tab, damper_tab, vi, vf, gears, src, ctl, tire_out, frame, wout, vstate,
@@ -506,7 +542,11 @@ def load_stage(xpos, xmat, cvel, subtree_com, qpos, qvel, qacc, ctrl, qfrc_appli
         vstate[VS_GEAR] = g
         ratio = gears[g] * vf[VF_FINAL]
         w_src = abs(w_mean) * ratio
-    t_src = ctl[CTL_THROTTLE] * _interp_clamped(src, vi[VI_NSRC], w_src)
+    if vf[VF_TC_K] > 0.0:      # the torque converter between engine and gearbox (w_src: its turbine)
+        t_src = _torque_converter(vf, src, vi[VI_NSRC], ctl[CTL_THROTTLE], w_src, dt, advanced, vstate)
+    else:
+        vstate[VS_ENGINE] = w_src
+        t_src = ctl[CTL_THROTTLE] * _interp_clamped(src, vi[VI_NSRC], w_src)
     t_wheels = t_src * ratio * vf[VF_EFF]
     for i in range(nc):
         t = cf[i, CF_DRIVE_SHARE] * t_wheels + ctl[CTL_EXTRA_DRIVE + i]
@@ -542,7 +582,8 @@ def load_stage(xpos, xmat, cvel, subtree_com, qpos, qvel, qacc, ctrl, qfrc_appli
             j = _put(row, j, ctrl)
             j = _put(row, j, ctl)
             row[j] = vstate[VS_GEAR]
-            _put(row, j + 1, wout.ravel())
+            row[j + 1] = vstate[VS_ENGINE]
+            _put(row, j + 2, wout.ravel())
             vstate[VS_LOG_N] = n + 1
 
 
@@ -573,6 +614,7 @@ def vehicle_step(time, xpos, xmat, cvel, subtree_com, qpos, qvel, qacc, ctrl, qf
         # the state was set back (a rollout starting a new trajectory): start the tires afresh
         tire_state[:] = 0.0
         vstate[VS_GEAR] = 0.0
+        vstate[VS_ENGINE] = 0.0
     dt, advanced = gate(time, vstate)
     contact_stage(xpos, xmat, cvel, subtree_com, qvel, ci, cf, road, tire_in, frame, wout, vi, vstate)
     builtin_tire(vi[VI_TIRE_MODEL], tire_p, tire_in, tire_state, dt, tire_out)
@@ -825,9 +867,15 @@ def linkage_finish(xmat, ctrl, xfrc_applied, vi, vstate, log, lk_i, lk_f):
                 j += 6
 
 
+def log_wheel_offset(nq: int, nv: int, nu: int) -> int:
+    """Column of the first wheel output in a log row: time, qpos, qvel, qacc, ctrl, controls,
+    gear, engine speed, then N_WO per wheel (``load_stage``)."""
+    return 1 + nq + 2 * nv + nu + N_CTL + 2
+
+
 def log_row_length(nq: int, nv: int, nu: int, ncorner: int, extra: int = 0) -> int:
     """Values per log row; ``extra``: the linkage corners' wheel wrenches (6 per wheel, else 0)."""
-    return 1 + nq + 2 * nv + nu + N_CTL + 1 + ncorner * N_WO + extra
+    return log_wheel_offset(nq, nv, nu) + ncorner * N_WO + extra
 
 
 def empty_linkage():

@@ -147,11 +147,16 @@ class Simulator:
         if len(curve) > K.MAX_POINTS:
             raise ValueError(f"driveline torque_curve: at most {K.MAX_POINTS} points")
         self.src[:, :len(curve)] = curve.T
+        tc = (0.0, 1.0, 0.9, 1.0, 0.0)        # no torque converter (VF_TC_K = 0)
         if dl.motor is not None:
             ratios, final, up, down = [dl.motor.gear_ratio], 1.0, 1e9, 0.0
         else:
             e = dl.engine
             ratios, final, up, down = e.gear_ratios, e.final_drive, e.upshift_speed, e.downshift_speed
+            if e.torque_converter is not None:
+                c = e.torque_converter
+                tc = (c.capacity_factor(curve), c.stall_torque_ratio, c.coupling_speed_ratio, c.engine_inertia,
+                      c.idle_speed)
         if len(ratios) > K.MAX_GEARS:
             raise ValueError(f"driveline: at most {K.MAX_GEARS} gears")
         self.gears[:len(ratios)] = ratios
@@ -159,7 +164,7 @@ class Simulator:
         a = spec.aero
         q = 0.5 * a.air_density * a.frontal_area
         self.vf = np.array([q * a.drag_coefficient, q * a.lift_coefficient_front, q * a.lift_coefficient_rear,
-                            spec.chassis.cg_to_front_axle, -spec.cg_to_rear_axle, final, dl.efficiency, up, down])
+                            spec.chassis.cg_to_front_axle, -spec.cg_to_rear_axle, final, dl.efficiency, up, down, *tc])
         br = spec.brakes
         self._brake_max = np.array([br.max_total_torque * (br.front_bias if c[0] == "f" else 1 - br.front_bias)
                                     / 2 for c in self.corners])
@@ -546,7 +551,7 @@ class Simulator:
     def _current_row(self) -> np.ndarray:
         d = self.data
         return np.concatenate(([d.time], d.qpos, d.qvel, d.qacc, d.ctrl, self.ctl, [self.vstate[K.VS_GEAR]],
-                               self.wout.ravel()))[None, :]
+                               [self.vstate[K.VS_ENGINE]], self.wout.ravel()))[None, :]
 
     def vehicle_state(self) -> dict[str, float]:
         """The main vehicle channels now, cheaply (for control loops; ``state()`` has all channels).

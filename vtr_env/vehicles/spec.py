@@ -196,12 +196,34 @@ class Motor(TorqueCurve):
     gear_ratio: Real = Field(ge=0.1, le=50.0, description="motor speed / wheel speed")
 
 
+class TorqueConverter(_Strict):
+    """Hydrodynamic torque converter between engine and gearbox (vtr_env.sim.kernel._torque_converter):
+    the engine's speed becomes a state (its and the pump's inertia, held at idle by a governor);
+    the pump takes (w_e / K)^2 with K from the stall speed at full throttle, K = w_stall /
+    sqrt(T_e(w_stall)); the turbine gets that times the torque ratio, falling linearly from
+    ``stall_torque_ratio`` at standstill to 1 at ``coupling_speed_ratio``, above which it is a fluid
+    coupling (its torque falling to 0 at equal speeds). No lock-up clutch."""
+    stall_speed: Real = Field(gt=20.0, le=1000.0, description="engine speed at stall, full throttle [rad/s]")
+    stall_torque_ratio: Real = Field(ge=1.0, le=4.0, description="turbine / pump torque at stall [-]")
+    coupling_speed_ratio: Real = Field(0.9, ge=0.5, lt=1.0, description="turbine / pump speed where the "
+                                       "torque ratio reaches 1 [-]")
+    engine_inertia: Real = Field(gt=0.01, le=20.0, description="engine and pump [kg m^2]")
+    idle_speed: Real = Field(78.5, ge=10.0, le=300.0, description="[rad/s]")
+
+    def capacity_factor(self, curve) -> float:
+        """K [rad/s / sqrt(N m)] for the engine's full-throttle torque ``curve`` [(rad/s, N m)]."""
+        c = np.asarray(curve)
+        return self.stall_speed / math.sqrt(float(np.interp(self.stall_speed, c[:, 0], c[:, 1])))
+
+
 class Engine(TorqueCurve):
-    """Combustion engine with a stepped gearbox and an automatic shift schedule."""
+    """Combustion engine with a stepped gearbox and an automatic shift schedule (on the gearbox's
+    input speed), optionally behind a torque converter."""
     gear_ratios: list[Annotated[Real, Field(ge=0.1, le=20.0)]] = Field(min_length=1, max_length=8)
     final_drive: Real = Field(ge=0.5, le=20.0)
-    upshift_speed: Real = Field(ge=10.0, le=3000.0, description="engine speed to shift up [rad/s]")
-    downshift_speed: Real = Field(ge=10.0, le=3000.0, description="engine speed to shift down [rad/s]")
+    upshift_speed: Real = Field(ge=10.0, le=3000.0, description="gearbox input speed to shift up [rad/s]")
+    downshift_speed: Real = Field(ge=10.0, le=3000.0, description="gearbox input speed to shift down [rad/s]")
+    torque_converter: TorqueConverter | None = None
 
     @model_validator(mode="after")
     def _gears(self):
@@ -209,6 +231,15 @@ class Engine(TorqueCurve):
             raise ValueError("gear_ratios must decrease from first to top gear")
         if self.downshift_speed >= self.upshift_speed:
             raise ValueError("downshift_speed must be below upshift_speed")
+        tc = self.torque_converter
+        if tc is not None:
+            c = np.asarray(self.torque_curve)
+            if not c[0, 0] <= tc.stall_speed <= c[-1, 0] or np.interp(tc.stall_speed, c[:, 0], c[:, 1]) <= 0:
+                raise ValueError(f"torque_converter.stall_speed {tc.stall_speed:g} rad/s must lie where the "
+                                 f"torque_curve gives a positive torque ({c[0, 0]:g} .. {c[-1, 0]:g} rad/s)")
+            if not tc.idle_speed < tc.stall_speed:
+                raise ValueError(f"torque_converter.idle_speed {tc.idle_speed:g} rad/s must be below its "
+                                 f"stall_speed {tc.stall_speed:g} rad/s")
         return self
 
 
