@@ -353,15 +353,11 @@ class Simulator:
             d.qpos[0] = x
             d.qpos[1] = h
             d.qvel[0] = speed
-        axle_loads = self.spec.static_axle_loads()
         for c, dof in zip(self.corners, self._spin_dofs):
             r = self._static_radius["front" if c[0] == "f" else "rear"]
             rolling = self.tire.unloaded_radius - (self.tire.unloaded_radius - r) / 3
             d.qvel[dof] = speed / rolling
-        if self.ring is not None:     # each belt on its rim at its static deflection (less its own weight)
-            self._belt_lift = {c: (0.5 * axle_loads[0 if c[0] == "f" else 1] - self.ring.mass * G) / self.ring.k_x
-                               for c in self.corners}
-            self.place_belts()
+        self.place_belts()            # each rigid-ring belt on its rim at its static deflection
         self.set_brakes(np.zeros(len(self.corners)))
         self._evaluate()
         # the log starts with the first step, so that state set after reset() is what is logged
@@ -436,11 +432,14 @@ class Simulator:
 
     def place_belts(self, lift: dict[str, float] | None = None):
         """Put each rigid-ring belt on its rim, moving with it, raised by ``lift[corner]`` [m] in the
-        wheel plane (the static sidewall deflection; by default the one ``reset`` gives, under the
-        static wheel load); after the vehicle's state is set (the belts are bodies of their own,
+        wheel plane (the static sidewall deflection; by default the one under the static wheel
+        load); after the vehicle's state is set (the belts are bodies of their own,
         vtr_env.model.mjcf_builder)."""
         if self.ring is None:
             return
+        if lift is None:              # the sidewall carries the static wheel load less the belt's own weight
+            loads = self.spec.static_axle_loads()
+            lift = {c: (0.5 * loads[0 if c[0] == "f" else 1] - self.ring.mass * G) / self.ring.k_x for c in self.corners}
         m, d = self.model, self.data
         mujoco.mj_fwdPosition(m, d)
         mujoco.mj_fwdVelocity(m, d)
@@ -451,7 +450,7 @@ class Simulator:
             axis = rot[:, 1]
             fwd = np.cross(axis, (0.0, 0.0, 1.0))
             up = np.cross(fwd / np.linalg.norm(fwd), axis)
-            pos = d.xpos[wb] + (self._belt_lift if lift is None else lift).get(c, 0.0) * up
+            pos = d.xpos[wb] + lift.get(c, 0.0) * up
             # R = R_z(heading) R_x(roll) R_y(spin)
             roll = math.asin(np.clip(rot[2, 1], -1.0, 1.0))
             heading = math.atan2(-rot[0, 1], rot[1, 1])
